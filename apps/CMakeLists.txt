@@ -1,0 +1,1 @@
+# (targets are added as the module grows)

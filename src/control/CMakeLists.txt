@@ -1,0 +1,15 @@
+# The generic measure-space optimal control engine. Knows nothing of meshes or cones; depends
+# on no other project module (only Eigen, CHOLMOD and PETSc).
+add_library(control
+  regularizer.cpp
+  control_problem.cpp
+  active_set.cpp
+  certificate.cpp
+  kernel_mode.cpp
+  reduced_system.cpp
+  cholmod_backend.cpp
+  eigen_backend.cpp
+  semismooth_newton.cpp
+)
+target_include_directories(control PUBLIC ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(control PUBLIC Eigen3::Eigen suitesparse::cholmod)

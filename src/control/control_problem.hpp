@@ -1,0 +1,43 @@
+#pragma once
+// The discrete measure-space optimal control problem the engine solves:
+//
+//     minimise   ½ (u − y_d)ᵀ W (u − y_d) + R(μ)
+//     subject to A u = f − μ
+//
+// u: state (n), μ: nodal Dirac weights of the measure-valued control (n; App. B's variational
+// discretisation), W: positive diagonal weight of the tracking term (a lumped mass), R:
+// separable convex regularizer (control/regularizer.hpp). A is square and may be singular
+// with a one-dimensional kernel spanned by a positive vector z (a closed surface: A = L,
+// z = 1), which the problem must then declare: the engine treats that mode explicitly
+// (NOTES §3), and optimality fixes the state's component along z by zᵀW(u − y_d) = 0.
+//
+// Boundary controls are not a separate mechanism: a boundary variant poses A over all
+// vertices and puts the boundary data (Neumann data) into μ at boundary indices, priced by
+// their own per-index regularizer terms (zero cost = optimised freely).
+//
+// With lumped W the pre-dual (NOTES §2) is the bound-constrained QP
+//     max_φ  gᵀφ − ½ φᵀ K φ − R*(φ),   K = A W⁻¹ Aᵀ,  g = f − A y_d,
+// with u = y_d + W⁻¹ Aᵀ φ and μ = g − K φ.
+#include <memory>
+#include <optional>
+
+#include "control/linear_algebra.hpp"
+#include "control/regularizer.hpp"
+
+namespace madcones::control {
+
+struct ControlProblem {
+    SparseMatrix A;
+    Vector W;         // diagonal, > 0
+    Vector f;
+    Vector y_target;  // y_d; empty means zero
+    std::optional<Vector> kernel;  // z > 0 with A z = 0 and Aᵀ z = 0, if A is singular
+    std::shared_ptr<const Regularizer> regularizer;
+
+    int size() const { return static_cast<int>(f.size()); }
+    Vector target() const { return y_target.size() ? y_target : Vector::Zero(size()); }
+    // Throws std::invalid_argument describing the first inconsistency found.
+    void check() const;
+};
+
+}  // namespace madcones::control

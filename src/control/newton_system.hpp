@@ -1,0 +1,37 @@
+#pragma once
+// One linearised optimality system, in the full variables (u, φ, μ), as every backend sees it:
+//
+//      A δu           + δμ     = −r_state        (state equation    A u − f + μ = 0)
+//     −W δu + Aᵀ δφ            = −r_adjoint      (adjoint equation  Aᵀφ − W(u − y_d) = 0)
+//           − b∘δφ    + a∘δμ   = −r_control      (linearised control condition)
+//
+// Stage I (Moreau–Yosida, μ = prox_{R/γ}(φ/γ)):  a = 1, b = slope/γ.
+// Stage II (exact, μ = prox_R(μ + φ)):           a = 1 − slope, b = slope.
+// An index with a = 0 has its δφ fixed (= r_control/b); that is also how the engine grounds
+// the kernel mode of a singular A (a = 0, b = 1, r_control = 0 at one index).
+#include <string>
+
+#include "control/control_problem.hpp"
+
+namespace madcones::control {
+
+struct NewtonSystem {
+    Vector a, b;
+    Vector r_state, r_adjoint, r_control;
+    bool regularized_stage = false;  // a ≡ 1: backends may eliminate δμ (2n instead of 3n)
+};
+
+struct NewtonStep {
+    Vector du, dphi, dmu;
+};
+
+// A linear-solver backend: one symbolic set-up per problem, then one solve per Newton step.
+class LinearSolverBackend {
+public:
+    virtual ~LinearSolverBackend() = default;
+    virtual std::string name() const = 0;
+    virtual void setup(const ControlProblem& problem) = 0;
+    virtual NewtonStep solve(const NewtonSystem& system) = 0;
+};
+
+}  // namespace madcones::control

@@ -1,0 +1,61 @@
+#include "control/reduced_system.hpp"
+
+#include <stdexcept>
+
+namespace madcones::control {
+
+ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) {
+    W_inv_ = problem.W.cwiseInverse();
+    const SparseMatrix At = problem.A.transpose();
+    K_ = (problem.A * W_inv_.asDiagonal() * At).pruned(0.0, 0.0);
+    // Every diagonal entry must exist structurally (fixed rows become identity rows).
+    SparseMatrix I(K_.rows(), K_.cols());
+    I.setIdentity();
+    K_ = K_ + 0.0 * I;
+    K_.makeCompressed();
+    diagonal_position_.assign(K_.cols(), -1);
+    for (int c = 0; c < K_.outerSize(); ++c)
+        for (int p = K_.outerIndexPtr()[c]; p < K_.outerIndexPtr()[c + 1]; ++p)
+            if (K_.innerIndexPtr()[p] == c) diagonal_position_[c] = p;
+}
+
+ReducedSystem::Reduced ReducedSystem::reduce(const NewtonSystem& s) const {
+    const int n = problem_.size();
+    const Vector t = -s.r_state - problem_.A * (W_inv_.asDiagonal() * s.r_adjoint);
+    Vector fixed_dphi = Vector::Zero(n);
+    Mask fixed(n, 0);
+    for (int i = 0; i < n; ++i)
+        if (s.a[i] == 0.0) {
+            if (!(s.b[i] > 0.0)) throw std::logic_error("reduced system: fixed index needs b > 0");
+            fixed[i] = 1;
+            fixed_dphi[i] = s.r_control[i] / s.b[i];
+        }
+    Reduced out{K_, Vector(n)};
+    const Vector coupling = K_ * fixed_dphi;  // moves the known δφ to the right-hand side
+    for (int i = 0; i < n; ++i)
+        out.rhs[i] = fixed[i] ? fixed_dphi[i] : t[i] + s.r_control[i] / s.a[i] - coupling[i];
+    double* val = out.matrix.valuePtr();
+    for (int c = 0; c < n; ++c)
+        for (int p = out.matrix.outerIndexPtr()[c]; p < out.matrix.outerIndexPtr()[c + 1]; ++p) {
+            const int r = out.matrix.innerIndexPtr()[p];
+            if (fixed[r] || fixed[c]) val[p] = (r == c) ? 1.0 : 0.0;
+        }
+    for (int i = 0; i < n; ++i)
+        if (!fixed[i]) val[diagonal_position_[i]] += s.b[i] / s.a[i];
+    return out;
+}
+
+NewtonStep ReducedSystem::recover(const NewtonSystem& s, const Vector& dphi) const {
+    const int n = problem_.size();
+    NewtonStep step;
+    step.dphi = dphi;
+    const Vector t = -s.r_state - problem_.A * (W_inv_.asDiagonal() * s.r_adjoint);
+    const Vector Kd = K_ * dphi;
+    step.dmu.resize(n);
+    for (int i = 0; i < n; ++i)
+        step.dmu[i] = s.a[i] == 0.0 ? t[i] - Kd[i] : (s.b[i] * dphi[i] - s.r_control[i]) / s.a[i];
+    step.du = W_inv_.asDiagonal() * (problem_.A.transpose() * dphi + s.r_adjoint);
+    return step;
+}
+
+}  // namespace madcones::control

@@ -1,0 +1,37 @@
+#pragma once
+// Reduction of the Newton system (newton_system.hpp) to one SPD system in δφ, NOTES §2:
+//
+//     (K + diag(b/a)) δφ = t + r_control/a   on indices with a > 0,
+//     δφ_i = r_control_i / b_i               on indices with a = 0 (fixed),
+//     K = A W⁻¹ Aᵀ,  t = −r_state − A W⁻¹ r_adjoint,
+//
+// then δμ = t − K δφ (fixed) or (b δφ − r_control)/a (free), δu = W⁻¹(Aᵀ δφ + r_adjoint).
+// Fixed indices become identity rows and columns, so every step's matrix has K's sparsity
+// pattern: one symbolic factorisation serves the whole solve. Used by the CHOLMOD and PETSc
+// backends, which differ only in how they factor or iterate on the SPD matrix.
+#include "control/newton_system.hpp"
+
+namespace madcones::control {
+
+class ReducedSystem {
+public:
+    explicit ReducedSystem(const ControlProblem& problem);
+
+    // Sparsity pattern of K (lower triangle included, full symmetric storage).
+    const SparseMatrix& pattern() const { return K_; }
+
+    struct Reduced {
+        SparseMatrix matrix;  // same pattern as K, full symmetric storage
+        Vector rhs;
+    };
+    Reduced reduce(const NewtonSystem& system) const;
+    NewtonStep recover(const NewtonSystem& system, const Vector& dphi) const;
+
+private:
+    const ControlProblem& problem_;
+    SparseMatrix K_;
+    Vector W_inv_;
+    std::vector<int> diagonal_position_;  // index into K_'s value array of entry (i, i)
+};
+
+}  // namespace madcones::control

@@ -1,0 +1,238 @@
+#include "control/semismooth_newton.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+#include "control/kernel_mode.hpp"
+
+namespace madcones::control {
+
+std::vector<double> SolverOptions::geometric_schedule(int steps) {
+    std::vector<double> g;
+    for (int k = 0; k <= steps; ++k) g.push_back(std::pow(10.0, -k));
+    return g;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct Iterate {
+    Vector u, phi, mu;
+};
+
+// Residuals and prox data of an iterate for one stage (γ > 0: Stage I, γ = 0: Stage II).
+struct Evaluation {
+    Vector r_state, r_adjoint, r_control, slope, prox_value;
+};
+
+class NewtonLoop {
+public:
+    NewtonLoop(const ControlProblem& p, LinearSolverBackend& backend, const SolverOptions& opt, SolveResult& result,
+               Clock::time_point t0)
+        : p_(p), R_(*p.regularizer), backend_(backend), opt_(opt), result_(result), t0_(t0), target_(p.target()),
+          g_(p.f - p.A * target_) {
+        scale_ = std::max(p.f.lpNorm<Eigen::Infinity>(), (p.W.cwiseProduct(target_)).lpNorm<Eigen::Infinity>());
+        if (!(scale_ > 0)) scale_ = 1.0;
+    }
+
+    // In Stage I μ is a function of φ; keep it so (the paper's F_γ has no μ unknown).
+    void apply_regularized_control(Iterate& x, double gamma) const {
+        for (int i = 0; i < p_.size(); ++i) x.mu[i] = R_.prox(i, x.phi[i] / gamma, 1.0 / gamma).value;
+    }
+
+    Evaluation evaluate(const Iterate& x, double gamma) const {
+        const int n = p_.size();
+        Evaluation e;
+        e.r_state = p_.A * x.u - p_.f + x.mu;
+        e.r_adjoint = p_.A.transpose() * x.phi - p_.W.cwiseProduct(x.u - target_);
+        e.r_control.resize(n);
+        e.slope.resize(n);
+        e.prox_value.resize(n);
+        for (int i = 0; i < n; ++i) {
+            const ProxValue pv = gamma > 0 ? R_.prox(i, x.phi[i] / gamma, 1.0 / gamma) : R_.prox(i, x.mu[i] + x.phi[i], 1.0);
+            e.prox_value[i] = pv.value;
+            e.slope[i] = pv.slope;
+            e.r_control[i] = x.mu[i] - pv.value;
+        }
+        return e;
+    }
+
+    NewtonSystem linearize(const Evaluation& e, double gamma) const {
+        const int n = p_.size();
+        NewtonSystem s;
+        s.regularized_stage = gamma > 0;
+        s.r_state = e.r_state;
+        s.r_adjoint = e.r_adjoint;
+        s.r_control = e.r_control;
+        if (gamma > 0) {
+            s.a = Vector::Ones(n);
+            s.b = e.slope / gamma;
+        } else {
+            s.a = Vector::Ones(n) - e.slope;
+            s.b = e.slope;
+        }
+        // Kernel mode (NOTES §3): with no index free to move, φ's component along z is not
+        // determined by the linearisation. Fix it at one index; the kernel line search (Stage I)
+        // or the next active set (Stage II) then determines it.
+        if (p_.kernel && (s.b.array() == 0.0).all()) {
+            const int g = 0;  // any index: the grounded step differs from the others by a multiple of z
+            s.a[g] = 0.0;
+            s.b[g] = 1.0;
+            s.r_control[g] = 0.0;
+            s.regularized_stage = false;
+        }
+        return s;
+    }
+
+    // Runs one stage to convergence; returns true if it converged.
+    bool run(Iterate& x, double gamma) {
+        const int stage = gamma > 0 ? 1 : 2;
+        if (stage == 1) {
+            apply_regularized_control(x, gamma);
+            if (p_.kernel) balance_kernel_mode(p_, x.phi, x.mu, gamma);
+        }
+        ActiveSet previous;
+        bool last_full_step = false;
+        for (int it = 0;; ++it) {
+            Evaluation e = evaluate(x, gamma);
+            const ActiveSet active = ActiveSet::classify(e.prox_value, e.slope);
+            IterationRecord rec;
+            rec.stage = stage;
+            rec.gamma = gamma;
+            rec.iteration = it;
+            rec.r_state = e.r_state.lpNorm<Eigen::Infinity>();
+            rec.r_adjoint = e.r_adjoint.lpNorm<Eigen::Infinity>();
+            rec.r_control = e.r_control.lpNorm<Eigen::Infinity>();
+            rec.num_positive = active.num_positive();
+            rec.num_negative = active.num_negative();
+            rec.changes = it == 0 ? active.size() : active.changes_from(previous);
+            rec.elapsed = seconds_since(t0_);
+            const double res = std::max({rec.r_state, rec.r_adjoint, rec.r_control});
+            // §5.3.3: stop when the residual vanishes, or when the last step left the active
+            // sets unchanged (the step then solved the system on the right piece exactly).
+            // (Small γ amplify round-off in μ = prox(φ/γ) by 1/γ, so only the second test can
+            // fire there; it needs the last step to have been a full one.)
+            const bool converged = res <= opt_.tolerance * scale_ || (it > 0 && rec.changes == 0 && last_full_step);
+            if (converged || it >= opt_.max_iterations) {
+                push(rec);
+                return converged;
+            }
+            const NewtonSystem sys = linearize(e, gamma);
+            const auto ts = Clock::now();
+            const NewtonStep step = backend_.solve(sys);
+            rec.solve_seconds = seconds_since(ts);
+            result_.solve_seconds += rec.solve_seconds;
+            ++result_.linear_solves;
+            rec.step_norm = step.dphi.lpNorm<Eigen::Infinity>();
+            rec.step_length = take_step(x, step, e, gamma);
+            last_full_step = rec.step_length == 1.0;
+            push(rec);
+            previous = active;
+        }
+    }
+
+private:
+    Iterate trial(const Iterate& x, const NewtonStep& s, double alpha, double gamma) const {
+        Iterate y{x.u + alpha * s.du, x.phi + alpha * s.dphi, x.mu + alpha * s.dmu};
+        if (gamma > 0) {
+            apply_regularized_control(y, gamma);
+            if (p_.kernel) balance_kernel_mode(p_, y.phi, y.mu, gamma);
+        }
+        return y;
+    }
+
+    // Stage I objective: the Moreau–Yosida regularised pre-dual, written as a function to
+    // minimise, Θ_γ(φ) = ½ vᵀW v − gᵀφ + Σ_i (r_i + γ/2·²)*(φ_i), v = W⁻¹Aᵀφ. Its gradient is
+    // the state residual and the Newton matrix is its (generalised) Hessian, so the Newton
+    // direction is a descent direction and Armijo backtracking on Θ_γ globalises Stage I.
+    double stage1_objective(const Iterate& x, double gamma) const {
+        const Vector v = p_.W.cwiseInverse().cwiseProduct(p_.A.transpose() * x.phi);
+        double conj = 0.0;
+        for (int i = 0; i < p_.size(); ++i)
+            conj += x.phi[i] * x.mu[i] - R_.value(i, x.mu[i]) - 0.5 * gamma * x.mu[i] * x.mu[i];
+        return 0.5 * v.dot(p_.W.cwiseProduct(v)) - g_.dot(x.phi) + conj;
+    }
+
+    // Stage I: Armijo backtracking on Θ_γ. Stage II: full primal–dual active-set steps (the
+    // paper's observation, §5.3: after the regularising sequence they are always sufficient).
+    double take_step(Iterate& x, const NewtonStep& s, const Evaluation& e, double gamma) const {
+        if (gamma == 0 || !opt_.line_search) {
+            x = trial(x, s, 1.0, gamma);
+            return 1.0;
+        }
+        const double theta0 = stage1_objective(x, gamma);
+        const double slope = e.r_state.dot(s.dphi);  // directional derivative of Θ_γ
+        double alpha = 1.0;
+        for (int k = 0; k < 30; ++k, alpha *= 0.5) {
+            Iterate y = trial(x, s, alpha, gamma);
+            if (stage1_objective(y, gamma) <= theta0 + 1e-4 * alpha * slope || slope >= 0) {
+                x = std::move(y);
+                return alpha;
+            }
+        }
+        x = trial(x, s, alpha, gamma);  // tiny step: Θ_γ is flat to round-off here
+        return alpha;
+    }
+
+    void push(const IterationRecord& rec) {
+        result_.history.push_back(rec);
+        if (opt_.monitor) opt_.monitor(rec);
+    }
+
+    const ControlProblem& p_;
+    const Regularizer& R_;
+    LinearSolverBackend& backend_;
+    const SolverOptions& opt_;
+    SolveResult& result_;
+    Clock::time_point t0_;
+    Vector target_, g_;
+    double scale_ = 1.0;
+};
+
+}  // namespace
+
+SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, const SolverOptions& options,
+                  const InitialGuess& initial) {
+    problem.check();
+    const auto t0 = Clock::now();
+    const int n = problem.size();
+    SolveResult result;
+    result.backend = backend.name();
+    backend.setup(problem);
+    auto init = [n](const Vector& v) { return v.size() == n ? v : Vector::Zero(n); };
+    Iterate x{init(initial.u), init(initial.phi), init(initial.mu)};
+    // Start on the adjoint equation's solution set, u = y_d + W⁻¹Aᵀφ: Stage I then moves along
+    // it (the equation is linear, Newton steps keep it) and Θ_γ is the right merit function.
+    x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
+    NewtonLoop loop(problem, backend, options, result, t0);
+    bool converged = true;
+    double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
+    auto continue_to = [&](double gamma) {
+        // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
+        // so μ = prox_{R/γ}(φ/γ) is unchanged and so is the state equation. (Recomputing μ
+        // from the old φ instead would multiply it by γ_old/γ.) Then restore u on the
+        // adjoint equation.
+        x.phi += (gamma - previous_gamma) * x.mu;
+        x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
+        previous_gamma = gamma;
+        return loop.run(x, gamma);
+    };
+    for (double gamma : options.gammas) {
+        if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
+        converged = continue_to(gamma) && converged;
+    }
+    if (options.stage2) converged = continue_to(0.0);
+    result.converged = converged;
+    result.u = std::move(x.u);
+    result.phi = std::move(x.phi);
+    result.mu = std::move(x.mu);
+    result.certificate = certify(problem, result.u, result.phi, result.mu);
+    result.seconds = seconds_since(t0);
+    return result;
+}
+
+}  // namespace madcones::control

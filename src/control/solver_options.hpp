@@ -1,0 +1,53 @@
+#pragma once
+// Options, per-iteration records and results of a Moreau–Yosida + semismooth Newton solve.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "control/certificate.hpp"
+
+namespace madcones::control {
+
+// One Newton iteration, as recorded in the history table of every solve.
+struct IterationRecord {
+    int stage = 1;            // 1: Moreau–Yosida regularised, 2: exact
+    double gamma = 0;         // regularisation parameter (0 in Stage II)
+    int iteration = 0;        // within this stage/γ
+    double r_state = 0, r_adjoint = 0, r_control = 0;  // ∞-norms of the residual blocks
+    int num_positive = 0, num_negative = 0;            // |A⁺|, |A⁻|
+    int changes = 0;          // indices whose active-set state changed since the last iterate
+    double step_norm = 0;     // ‖δφ‖∞ of the step taken from this iterate (0 if converged)
+    double step_length = 0;   // line-search factor applied to that step
+    double solve_seconds = 0; // time in the linear-solver backend for that step
+    double elapsed = 0;       // seconds since the solve started
+};
+
+struct SolverOptions {
+    // Stage I schedule; default 10⁰, 10⁻¹, …, 10⁻¹⁰ (paper, N = 10).
+    std::vector<double> gammas = geometric_schedule(10);
+    bool stage2 = true;            // run the exact Stage II after the schedule
+    int max_iterations = 100;      // per stage and γ
+    double tolerance = 1e-13;      // on residual ∞-norms, relative to the data scale ‖f‖∞
+    bool line_search = true;       // non-monotone backtracking on the residual merit function
+    std::function<void(const IterationRecord&)> monitor;  // called for every iteration
+
+    static std::vector<double> geometric_schedule(int steps);
+};
+
+struct SolveResult {
+    Vector u, phi, mu;
+    std::vector<IterationRecord> history;
+    Certificate certificate;
+    int linear_solves = 0;
+    double seconds = 0;
+    double solve_seconds = 0;  // part of `seconds` spent in the backend
+    bool converged = false;
+    std::string backend;
+};
+
+// Warm start (e.g. from a coarser level); empty vectors mean zero.
+struct InitialGuess {
+    Vector u, phi, mu;
+};
+
+}  // namespace madcones::control

@@ -1,0 +1,70 @@
+#include "io/gmsh_triangles.hpp"
+
+#include <algorithm>
+#include <cstddef>
+#include <unordered_map>
+#include <vector>
+
+#include <gmsh.h>
+
+#include "io/mesh_error.hpp"
+
+namespace madcones::io {
+
+namespace {
+constexpr int linear_triangle = 2;  // Gmsh element type of a 3-node triangle
+
+void reject_other_surface_elements(const std::string& source) {
+    std::vector<int> types;
+    gmsh::model::mesh::getElementTypes(types, 2);
+    for (int type : types) {
+        if (type == linear_triangle) continue;
+        std::string name;
+        int dim = 0, order = 0, num_nodes = 0, num_primary = 0;
+        std::vector<double> local;
+        gmsh::model::mesh::getElementProperties(type, name, dim, order, num_nodes, local, num_primary);
+        throw MeshInputError(source, "contains " + name + " elements (" + std::to_string(num_nodes) +
+                                         " nodes); only 3-node triangles are supported");
+    }
+}
+}  // namespace
+
+RawMesh collect_gmsh_triangles(const std::string& source) {
+    reject_other_surface_elements(source);
+    std::vector<std::size_t> element_tags, element_nodes;
+    gmsh::model::mesh::getElementsByType(linear_triangle, element_tags, element_nodes);
+
+    std::vector<std::size_t> node_tags;
+    std::vector<double> coords, parametric;
+    gmsh::model::mesh::getNodes(node_tags, coords, parametric, -1, -1, false, false);
+    std::unordered_map<std::size_t, std::size_t> position_of;  // node tag -> slot in coords
+    position_of.reserve(node_tags.size());
+    for (std::size_t i = 0; i < node_tags.size(); ++i) position_of.emplace(node_tags[i], i);
+
+    // Keep only nodes used by triangles (a .msh may also hold volume or curve nodes).
+    std::vector<std::size_t> used(element_nodes);
+    std::sort(used.begin(), used.end());
+    used.erase(std::unique(used.begin(), used.end()), used.end());
+    std::unordered_map<std::size_t, int> index_of;
+    index_of.reserve(used.size());
+
+    RawMesh raw;
+    raw.vertex_noun = "node";
+    raw.face_noun = "element";
+    for (std::size_t tag : used) {
+        const auto it = position_of.find(tag);
+        if (it == position_of.end()) throw MeshInputError(source, "triangle uses node " + std::to_string(tag) + ", which has no coordinates");
+        index_of.emplace(tag, static_cast<int>(raw.vertices.size()));
+        const double* x = &coords[3 * it->second];
+        raw.vertices.push_back({x[0], x[1], x[2]});
+        raw.vertex_label.push_back(static_cast<long long>(tag));
+    }
+    for (std::size_t t = 0; t < element_tags.size(); ++t) {
+        raw.triangles.push_back({index_of.at(element_nodes[3 * t]), index_of.at(element_nodes[3 * t + 1]),
+                                 index_of.at(element_nodes[3 * t + 2])});
+        raw.face_label.push_back(static_cast<long long>(element_tags[t]));
+    }
+    return raw;
+}
+
+}  // namespace madcones::io

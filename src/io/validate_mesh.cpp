@@ -1,0 +1,299 @@
+#include "io/validate_mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <optional>
+#include <sstream>
+
+#include "fem/topology.hpp"
+#include "io/mesh_error.hpp"
+
+namespace madcones::io {
+
+namespace {
+
+using Point = std::array<double, 3>;
+
+// The mesh while it is checked and repaired, with every vertex and triangle still
+// carrying the number the file gave it, so messages stay findable after renumbering.
+struct Work {
+    std::vector<Point> vertices;
+    fem::Triangles triangles;
+    std::vector<long long> vertex_label, face_label;
+    std::string vertex_noun, face_noun;
+
+    int num_vertices() const { return static_cast<int>(vertices.size()); }
+    int num_triangles() const { return static_cast<int>(triangles.rows()); }
+    std::string vertex(int v) const { return vertex_noun + " " + std::to_string(vertex_label[v]); }
+    std::string face(int t) const { return face_noun + " " + std::to_string(face_label[t]); }
+    std::string triangle_vertices(int t) const {
+        return std::to_string(vertex_label[triangles(t, 0)]) + ", " + std::to_string(vertex_label[triangles(t, 1)]) + ", " +
+               std::to_string(vertex_label[triangles(t, 2)]);
+    }
+};
+
+std::string format_number(double x) {
+    std::ostringstream s;
+    s.precision(3);
+    s << x;
+    return s.str();
+}
+
+std::string and_more(size_t total, const char* what) {
+    return total > 1 ? " (and " + std::to_string(total - 1) + " more " + what + ")" : "";
+}
+
+// --- step 1 --------------------------------------------------------------------------
+
+void check_elements(const RawMesh& raw, const std::string& source) {
+    const long long n = static_cast<long long>(raw.vertices.size());
+    if (n == 0) throw MeshInputError(source, "empty mesh: the file contains no vertices");
+    if (raw.triangles.empty()) throw MeshInputError(source, "empty mesh: the file contains no triangles (" + std::to_string(n) + " vertices, no faces)");
+    for (long long v = 0; v < n; ++v) {
+        const Point& p = raw.vertices[v];
+        if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2]))
+            throw MeshInputError(source, raw.vertex_name(v) + " has a non-finite coordinate (" + format_number(p[0]) + ", " +
+                                             format_number(p[1]) + ", " + format_number(p[2]) + ")");
+    }
+    for (size_t t = 0; t < raw.triangles.size(); ++t) {
+        const auto& tri = raw.triangles[t];
+        for (int v : tri)
+            if (v < 0 || v >= n)
+                throw MeshInputError(source, raw.face_name(static_cast<long long>(t)) + " refers to " + raw.vertex_name(v) +
+                                                 ", which does not exist (vertex index out of range: the file has " +
+                                                 std::to_string(n) + " vertices, numbered from " + std::to_string(raw.index_base) + ")");
+        for (int c = 0; c < 3; ++c)
+            if (tri[c] == tri[(c + 1) % 3])
+                throw MeshInputError(source, raw.face_name(static_cast<long long>(t)) + " has a repeated vertex index: " +
+                                                 raw.vertex_name(tri[c]) + " appears more than once");
+    }
+}
+
+Work make_work(RawMesh&& raw) {
+    Work w;
+    w.vertex_noun = raw.vertex_noun;
+    w.face_noun = raw.face_noun;
+    const int n = static_cast<int>(raw.vertices.size());
+    const int m = static_cast<int>(raw.triangles.size());
+    w.vertices = std::move(raw.vertices);
+    w.triangles.resize(m, 3);
+    for (int t = 0; t < m; ++t)
+        for (int c = 0; c < 3; ++c) w.triangles(t, c) = raw.triangles[t][c];
+    w.vertex_label.resize(n);
+    w.face_label.resize(m);
+    for (int v = 0; v < n; ++v) w.vertex_label[v] = v < static_cast<int>(raw.vertex_label.size()) ? raw.vertex_label[v] : v + raw.index_base;
+    for (int t = 0; t < m; ++t) w.face_label[t] = t < static_cast<int>(raw.face_label.size()) ? raw.face_label[t] : t + raw.index_base;
+    return w;
+}
+
+// Keeps the vertices with keep[v] (in order) and renumbers the triangles; new_index[v] is
+// v's new index (or -1).
+void compact_vertices(Work& w, const std::vector<int>& new_index) {
+    std::vector<Point> vertices;
+    std::vector<long long> labels;
+    for (int v = 0; v < w.num_vertices(); ++v)
+        if (new_index[v] == static_cast<int>(vertices.size())) {
+            vertices.push_back(w.vertices[v]);
+            labels.push_back(w.vertex_label[v]);
+        }
+    for (int t = 0; t < w.num_triangles(); ++t)
+        for (int c = 0; c < 3; ++c) w.triangles(t, c) = new_index[w.triangles(t, c)];
+    w.vertices = std::move(vertices);
+    w.vertex_label = std::move(labels);
+}
+
+// --- step 3 (also used to decide whether merging duplicate positions is safe) ---------
+
+std::optional<std::string> duplicate_triangles(const Work& w) {
+    std::vector<std::pair<std::array<int, 3>, int>> keyed(w.num_triangles());
+    for (int t = 0; t < w.num_triangles(); ++t) {
+        std::array<int, 3> key{w.triangles(t, 0), w.triangles(t, 1), w.triangles(t, 2)};
+        std::sort(key.begin(), key.end());
+        keyed[t] = {key, t};
+    }
+    std::sort(keyed.begin(), keyed.end());
+    for (size_t i = 1; i < keyed.size(); ++i)
+        if (keyed[i].first == keyed[i - 1].first)
+            return "duplicate triangles: " + w.face(keyed[i - 1].second) + " and " + w.face(keyed[i].second) +
+                   " use the same three vertices (" + w.triangle_vertices(keyed[i].second) + ")";
+    return std::nullopt;
+}
+
+std::optional<std::string> structural_problem(const Work& w) {
+    for (int t = 0; t < w.num_triangles(); ++t)
+        for (int c = 0; c < 3; ++c)
+            if (w.triangles(t, c) == w.triangles(t, (c + 1) % 3))
+                return w.face(t) + " has two corners at the same position (" + w.vertex(w.triangles(t, c)) + ")";
+    if (auto dup = duplicate_triangles(w)) return dup;
+
+    const fem::Topology topo(w.triangles, w.num_vertices());
+    if (const auto edges = topo.non_manifold_edges(); !edges.empty()) {
+        const fem::Edge e = topo.edges()[edges.front()];
+        const auto& tris = topo.edge_triangles(edges.front());
+        std::string faces;
+        for (size_t k = 0; k < tris.size() && k < 4; ++k) faces += (k ? ", " : "") + w.face(tris[k]);
+        if (tris.size() > 4) faces += ", ...";
+        return "non-manifold edge (" + std::to_string(w.vertex_label[e.v0]) + ", " + std::to_string(w.vertex_label[e.v1]) +
+               ") shared by " + std::to_string(tris.size()) + " triangles (" + faces + ")" +
+               and_more(edges.size(), "non-manifold edges");
+    }
+    if (const auto verts = topo.non_manifold_vertices(); !verts.empty())
+        return "non-manifold vertex: " + w.vertex(verts.front()) +
+               " joins surface pieces that share no edge there (its triangles form more than one fan)" +
+               and_more(verts.size(), "non-manifold vertices");
+    if (topo.num_components() > 1) {
+        std::vector<int> sizes(topo.num_components(), 0);
+        for (int c : topo.triangle_component()) ++sizes[c];
+        std::sort(sizes.rbegin(), sizes.rend());
+        std::string list;
+        for (size_t k = 0; k < sizes.size() && k < 5; ++k) list += (k ? ", " : "") + std::to_string(sizes[k]);
+        if (sizes.size() > 5) list += ", ...";
+        return "the mesh has " + std::to_string(topo.num_components()) + " connected components (" + list +
+               " triangles); madcones needs a single connected surface";
+    }
+    if (!topo.is_orientable())
+        return "non-orientable surface (like a Mobius strip): its triangles cannot be oriented consistently";
+    if (const auto bad = topo.inconsistently_oriented_edges(); !bad.empty()) {
+        const fem::Edge e = topo.edges()[bad.front()];
+        const auto& tris = topo.edge_triangles(bad.front());
+        return "inconsistent orientation: " + w.face(tris[0]) + " and " + w.face(tris[1]) + " both traverse edge (" +
+               std::to_string(w.vertex_label[e.v0]) + ", " + std::to_string(w.vertex_label[e.v1]) +
+               ") in the same direction; " + std::to_string(bad.size()) +
+               " edge(s) are affected (the surface is orientable: flip the faces on one side)";
+    }
+    return std::nullopt;
+}
+
+// --- step 2 ----------------------------------------------------------------------------
+
+void remove_unreferenced(Work& w, const std::string& source, MeshReadReport& report) {
+    std::vector<char> used(w.num_vertices(), 0);
+    for (int t = 0; t < w.num_triangles(); ++t)
+        for (int c = 0; c < 3; ++c) used[w.triangles(t, c)] = 1;
+    const int unused = static_cast<int>(std::count(used.begin(), used.end(), 0));
+    if (unused == 0) return;
+    std::vector<int> new_index(w.num_vertices(), -1);
+    std::string examples;
+    int next = 0, listed = 0;
+    for (int v = 0; v < w.num_vertices(); ++v) {
+        if (used[v]) new_index[v] = next++;
+        else if (listed++ < 3) examples += (listed > 1 ? ", " : "") + w.vertex(v);
+    }
+    if (unused > 3) examples += ", ...";
+    report.warnings.push_back(source + ": removed " + std::to_string(unused) + " unreferenced vertices (" + examples + ")");
+    compact_vertices(w, new_index);
+}
+
+// Groups vertices at bit-identical positions; returns the representative (lowest index)
+// of every vertex.
+std::vector<int> identical_position_representatives(const Work& w) {
+    std::vector<int> order(w.num_vertices());
+    std::iota(order.begin(), order.end(), 0);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return w.vertices[a] < w.vertices[b]; });
+    std::vector<int> rep(w.num_vertices());
+    std::iota(rep.begin(), rep.end(), 0);
+    for (size_t i = 1; i < order.size(); ++i)
+        if (w.vertices[order[i]] == w.vertices[order[i - 1]]) rep[order[i]] = rep[order[i - 1]];
+    return rep;
+}
+
+// STL-like or exporter-split meshes repeat a position once per face or per UV seam;
+// merging restores the connectivity the geometry obviously intends. It is not a repair if
+// it creates a defect (e.g. two sheets touching at a point become a non-manifold vertex),
+// so the merged mesh must pass step 3.
+void merge_identical_positions(Work& w, const std::string& source, MeshReadReport& report) {
+    const std::vector<int> rep = identical_position_representatives(w);
+    int merged = 0;
+    int example = -1;
+    for (int v = 0; v < w.num_vertices(); ++v)
+        if (rep[v] != v) {
+            ++merged;
+            if (example < 0) example = v;
+        }
+    if (merged == 0) return;
+
+    Work candidate = w;
+    std::vector<int> new_index(w.num_vertices(), -1);
+    int next = 0;
+    for (int v = 0; v < w.num_vertices(); ++v)
+        if (rep[v] == v) new_index[v] = next++;
+    for (int v = 0; v < w.num_vertices(); ++v) new_index[v] = new_index[rep[v]];
+    compact_vertices(candidate, new_index);
+
+    const std::string what = std::to_string(merged) + " vertices at the same position as another vertex (e.g. " +
+                             w.vertex(example) + " and " + w.vertex(rep[example]) + ")";
+    const auto merged_problem = structural_problem(candidate);
+    if (!merged_problem) {
+        report.warnings.push_back(source + ": merged " + what);
+        w = std::move(candidate);
+        return;
+    }
+    if (!structural_problem(w)) {
+        report.warnings.push_back(source + ": kept " + what + " unmerged, because merging them would give: " + *merged_problem);
+        return;
+    }
+    // Both fail: the merged mesh's defect is the informative one (a triangle soup with one
+    // bad edge would otherwise be reported as thousands of components).
+    throw MeshInputError(source, *merged_problem + " (after merging " + what + ")");
+}
+
+// --- step 4 ----------------------------------------------------------------------------
+
+void check_areas(const Work& w, const std::string& source) {
+    Point lo = w.vertices[0], hi = w.vertices[0];
+    for (const Point& p : w.vertices)
+        for (int k = 0; k < 3; ++k) {
+            lo[k] = std::min(lo[k], p[k]);
+            hi[k] = std::max(hi[k], p[k]);
+        }
+    double diag2 = 0;
+    for (int k = 0; k < 3; ++k) diag2 += (hi[k] - lo[k]) * (hi[k] - lo[k]);
+    const double threshold = degenerate_area_ratio * diag2;
+    int first = -1, count = 0;
+    double first_area = 0;
+    for (int t = 0; t < w.num_triangles(); ++t) {
+        const Point& a = w.vertices[w.triangles(t, 0)];
+        const Point& b = w.vertices[w.triangles(t, 1)];
+        const Point& c = w.vertices[w.triangles(t, 2)];
+        const double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
+        const double v[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        const double n[3] = {u[1] * v[2] - u[2] * v[1], u[2] * v[0] - u[0] * v[2], u[0] * v[1] - u[1] * v[0]};
+        const double area = 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
+        if (area <= threshold) {
+            if (count++ == 0) {
+                first = t;
+                first_area = area;
+            }
+        }
+    }
+    if (count > 0)
+        throw MeshInputError(source, "degenerate (zero-area) triangle: " + w.face(first) + " (vertices " +
+                                         w.triangle_vertices(first) + ") has area " + format_number(first_area) +
+                                         ", at most " + format_number(degenerate_area_ratio) +
+                                         " x (bounding-box diagonal)^2 = " + format_number(threshold) +
+                                         and_more(static_cast<size_t>(count), "degenerate triangles"));
+}
+
+fem::SurfaceMesh to_surface_mesh(const Work& w) {
+    fem::SurfaceMesh mesh;
+    mesh.positions.resize(w.num_vertices(), 3);
+    for (int v = 0; v < w.num_vertices(); ++v)
+        for (int k = 0; k < 3; ++k) mesh.positions(v, k) = w.vertices[v][k];
+    mesh.triangles = w.triangles;
+    return mesh;
+}
+
+}  // namespace
+
+fem::SurfaceMesh validate_mesh(RawMesh raw, const std::string& source, MeshReadReport& report) {
+    check_elements(raw, source);
+    Work w = make_work(std::move(raw));
+    remove_unreferenced(w, source, report);
+    merge_identical_positions(w, source, report);
+    if (auto problem = structural_problem(w)) throw MeshInputError(source, *problem);
+    check_areas(w, source);
+    return to_surface_mesh(w);
+}
+
+}  // namespace madcones::io

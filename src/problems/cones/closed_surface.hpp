@@ -1,0 +1,16 @@
+#pragma once
+// Cones on a closed surface of any genus: A = L (singular, kernel = constants, declared to
+// the engine), W = M, f = Ω, one control per vertex. Gauss–Bonnet Σμ = 2πχ is the kernel
+// balance the engine enforces explicitly (NOTES §3).
+#include "problems/cones/cone_problem.hpp"
+
+namespace madcones::problems {
+
+class ClosedSurfaceCones : public ConeProblem {
+public:
+    ClosedSurfaceCones(const fem::MeshGeometry& geometry, ConeSettings settings);
+    std::string variant() const override { return "closed"; }
+    ConeFields fields(const control::SolveResult& result) const override;
+};
+
+}  // namespace madcones::problems

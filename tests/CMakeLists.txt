@@ -1,0 +1,10 @@
+include(Catch)
+
+# One object library for Catch2's main so each test executable does not recompile it.
+add_library(test_main OBJECT test_main.cpp)
+target_link_libraries(test_main PUBLIC Catch2::Catch2)
+
+add_subdirectory(fem)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/io/CMakeLists.txt)
+  add_subdirectory(io)
+endif()

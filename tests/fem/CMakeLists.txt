@@ -1,0 +1,10 @@
+add_executable(test_fem
+  test_topology.cpp
+  test_geometry.cpp
+  test_refinement.cpp
+  test_cgal_meshes.cpp
+  test_poisson_convergence.cpp
+)
+target_link_libraries(test_fem PRIVATE fem io test_main)
+target_compile_definitions(test_fem PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
+catch_discover_tests(test_fem PROPERTIES LABELS fem)

@@ -1,0 +1,11 @@
+add_executable(test_io
+  corpus.cpp
+  test_read_errors.cpp
+  test_repairs.cpp
+  test_round_trip.cpp
+  test_gmsh_shapes.cpp
+  test_cgal_meshes.cpp
+)
+target_link_libraries(test_io PRIVATE io test_main Catch2::Catch2)
+target_compile_definitions(test_io PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
+catch_discover_tests(test_io PROPERTIES LABELS io)
