@@ -9,7 +9,13 @@ add_library(control
   reduced_system.cpp
   cholmod_backend.cpp
   eigen_backend.cpp
+  petsc_session.cpp
+  petsc_backend.cpp
   semismooth_newton.cpp
+  state_solve.cpp
+  backend_factory.cpp
 )
 target_include_directories(control PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(control PUBLIC Eigen3::Eigen suitesparse::cholmod)
+# PETSc's pkg-config file names no MPI include directory or library; MPI::MPI_C adds them.
+find_package(MPI REQUIRED COMPONENTS C)
+target_link_libraries(control PUBLIC Eigen3::Eigen suitesparse::cholmod PkgConfig::PETSC MPI::MPI_C)

@@ -95,7 +95,6 @@ public:
             apply_regularized_control(x, gamma);
             if (p_.kernel) balance_kernel_mode(p_, x.phi, x.mu, gamma);
         }
-        ActiveSet previous;
         bool last_full_step = false;
         for (int it = 0;; ++it) {
             Evaluation e = evaluate(x, gamma);
@@ -109,7 +108,8 @@ public:
             rec.r_control = e.r_control.lpNorm<Eigen::Infinity>();
             rec.num_positive = active.num_positive();
             rec.num_negative = active.num_negative();
-            rec.changes = it == 0 ? active.size() : active.changes_from(previous);
+            // At a stage's first iterate, changes count against the previous stage's last set.
+            rec.changes = active.changes_from(previous_);
             rec.elapsed = seconds_since(t0_);
             const double res = std::max({rec.r_state, rec.r_adjoint, rec.r_control});
             // §5.3.3: stop when the residual vanishes, or when the last step left the active
@@ -117,6 +117,7 @@ public:
             // (Small γ amplify round-off in μ = prox(φ/γ) by 1/γ, so only the second test can
             // fire there; it needs the last step to have been a full one.)
             const bool converged = res <= opt_.tolerance * scale_ || (it > 0 && rec.changes == 0 && last_full_step);
+            previous_ = active;
             if (converged || it >= opt_.max_iterations) {
                 push(rec);
                 return converged;
@@ -131,7 +132,6 @@ public:
             rec.step_length = take_step(x, step, e, gamma);
             last_full_step = rec.step_length == 1.0;
             push(rec);
-            previous = active;
         }
     }
 
@@ -169,7 +169,9 @@ private:
         double alpha = 1.0;
         for (int k = 0; k < 30; ++k, alpha *= 0.5) {
             Iterate y = trial(x, s, alpha, gamma);
-            if (stage1_objective(y, gamma) <= theta0 + 1e-4 * alpha * slope || slope >= 0) {
+            // The last term admits changes at the round-off level of Θ_γ itself, where
+            // Armijo's test is meaningless (e.g. near the optimum of an ill-conditioned K).
+            if (stage1_objective(y, gamma) <= theta0 + 1e-4 * alpha * slope + 1e-14 * std::abs(theta0) || slope >= 0) {
                 x = std::move(y);
                 return alpha;
             }
@@ -185,6 +187,7 @@ private:
 
     const ControlProblem& p_;
     const Regularizer& R_;
+    ActiveSet previous_;  // active set of the last iterate evaluated, across stages
     LinearSolverBackend& backend_;
     const SolverOptions& opt_;
     SolveResult& result_;

@@ -4,6 +4,13 @@ add_library(problems
   cones/cone_problem.cpp
   cones/closed_surface.cpp
   cones/dirichlet.cpp
+  cones/free_boundary.cpp
+  cones/cone_extraction.cpp
+  cones/cone_solver.cpp
+  cones/variant_factory.cpp
+  cones/feature_size.cpp
+  cones/cone_file.cpp
+  source_placement.cpp
 )
 target_include_directories(problems PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(problems PUBLIC control fem)
+target_link_libraries(problems PUBLIC control fem io)

@@ -11,21 +11,22 @@ ClosedSurfaceCones::ClosedSurfaceCones(const fem::MeshGeometry& geometry, ConeSe
     const int n = geometry.mesh().num_vertices();
     std::vector<int> all(n);
     std::iota(all.begin(), all.end(), 0);
+    set_sites(all, std::vector<SiteKind>(n, SiteKind::cone));
     problem_.A = geometry.cotan_laplacian();
     problem_.W = geometry.lumped_mass().cwiseProduct(distortion_weight());
     problem_.f = geometry.angle_defect();
     problem_.kernel = fem::Vector::Ones(n);
-    problem_.regularizer = cone_regularizer(all);
+    problem_.regularizer = site_regularizer();
 }
 
-ConeFields ClosedSurfaceCones::fields(const control::SolveResult& r) const {
+ConeFields ClosedSurfaceCones::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {
     ConeFields out;
-    out.u = r.u;
-    out.log_scale = -r.u;
-    out.phi = r.phi;
-    out.mu = r.mu;
-    out.boundary_curvature = fem::Vector::Zero(r.u.size());
-    out.energy = 0.5 * r.u.dot(problem_.W.cwiseProduct(r.u));
+    out.u = u;
+    out.log_scale = -u;
+    out.phi = phi;
+    out.mu = mu;
+    out.boundary_curvature = fem::Vector::Zero(u.size());
+    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
     return out;
 }
 

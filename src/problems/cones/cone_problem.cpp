@@ -1,5 +1,6 @@
 #include "problems/cones/cone_problem.hpp"
 
+#include <cmath>
 #include <stdexcept>
 
 namespace madcones::problems {
@@ -15,6 +16,10 @@ ConeProblem::ConeProblem(const fem::MeshGeometry& geometry, ConeSettings setting
     check_length(settings_.distortion_weight, "distortion weight");
     check_length(settings_.cone_weight, "cone weight");
     check_length(settings_.no_cone, "no-cone mask");
+    if (settings_.distortion_weight.size() && !(settings_.distortion_weight.array() >= 0).all())
+        throw std::invalid_argument("distortion weights must be non-negative");
+    if (settings_.cone_weight.size() && !(settings_.cone_weight.array() >= 0).all())
+        throw std::invalid_argument("cone weights must be non-negative");
     for (int v : settings_.free_cones)
         if (v < 0 || v >= n) throw std::invalid_argument("free cone vertex " + std::to_string(v) + " is out of range");
     if (!(settings_.lambda > 0) || !std::isfinite(settings_.lambda)) throw std::invalid_argument("λ must be positive and finite");
@@ -33,19 +38,57 @@ fem::Vector ConeProblem::cone_weight() const {
     return w;
 }
 
-std::shared_ptr<const control::Regularizer> ConeProblem::cone_regularizer(const std::vector<int>& indices) const {
+void ConeProblem::set_sites(std::vector<int> vertices, std::vector<SiteKind> kinds) {
+    site_vertex_ = std::move(vertices);
+    site_kind_ = std::move(kinds);
+    vertex_site_.assign(geometry_.mesh().num_vertices(), -1);
+    for (int k = 0; k < num_sites(); ++k) vertex_site_[site_vertex_[k]] = k;
+}
+
+std::shared_ptr<const control::Regularizer> ConeProblem::site_regularizer(const std::vector<Term>& boundary_terms) const {
+    const int k = num_sites();
     const fem::Vector w = cone_weight();
-    const int k = static_cast<int>(indices.size());
-    fem::Vector wk(k), lo(k), hi(k);
-    control::Mask excluded(k, 0);
+    fem::Vector cost(k), lo(k), hi(k);
+    size_t next_boundary = 0;
     for (int j = 0; j < k; ++j) {
-        const int v = indices[j];
-        wk[j] = w[v];
-        lo[j] = settings_.angle_lower;
-        hi[j] = settings_.angle_upper;
-        if (!settings_.no_cone.empty() && settings_.no_cone[v]) excluded[j] = 1;
+        Term t;
+        if (site_kind_[j] == SiteKind::cone) {
+            const int v = site_vertex_[j];
+            const bool banned = !settings_.allow_cones || (!settings_.no_cone.empty() && settings_.no_cone[v]);
+            t = banned ? Term{0.0, 0.0, 0.0} : Term{settings_.lambda * w[v], settings_.angle_lower, settings_.angle_upper};
+        } else {
+            if (next_boundary >= boundary_terms.size()) throw std::logic_error("site_regularizer: missing boundary terms");
+            t = boundary_terms[next_boundary++];
+        }
+        cost[j] = t.cost;
+        lo[j] = t.lower;
+        hi[j] = t.upper;
     }
-    return std::make_shared<control::BoundedMeasureNorm>(settings_.lambda, wk, lo, hi, excluded);
+    return std::make_shared<control::WeightedL1WithBounds>(cost, lo, hi, "cone measure norm");
+}
+
+control::ControlProblem ConeProblem::restricted_to_support(const std::vector<int>& cone_vertices) const {
+    const auto* base = dynamic_cast<const control::WeightedL1WithBounds*>(problem_.regularizer.get());
+    if (!base) throw std::logic_error("restricted_to_support: unexpected regularizer type");
+    fem::Vector cost = base->cost(), lo = base->lower(), hi = base->upper();
+    std::vector<char> keep(num_sites(), 0);
+    for (int v : cone_vertices) {
+        const int k = site_of_vertex(v);
+        if (k < 0 || site_kind_[k] != SiteKind::cone) throw std::invalid_argument("restricted_to_support: vertex is no cone site");
+        keep[k] = 1;
+    }
+    for (int k = 0; k < num_sites(); ++k) {
+        if (site_kind_[k] != SiteKind::cone) continue;
+        if (keep[k]) {
+            cost[k] = 0.0;  // lower/upper bounds stay as posed
+        } else {
+            cost[k] = 0.0;
+            lo[k] = hi[k] = 0.0;
+        }
+    }
+    control::ControlProblem p = problem_;
+    p.regularizer = std::make_shared<control::WeightedL1WithBounds>(cost, lo, hi, "cones on a fixed support");
+    return p;
 }
 
 }  // namespace madcones::problems

@@ -22,6 +22,11 @@ struct ConeSettings {
     // Bounds on every cone angle (§8.2), e.g. [0, ∞) for positive cones only.
     double angle_lower = -std::numeric_limits<double>::infinity();
     double angle_upper = std::numeric_limits<double>::infinity();
+    // False: the "no cones" reference of Fig. 10a (only the boundary treatment optimises).
+    bool allow_cones = true;
+    // Sparsity weight of the flattened boundary's curvature in the polygonal variant,
+    // on the unit-area mesh (negative: use λ).
+    double boundary_lambda = -1.0;
 };
 
 }  // namespace madcones::problems

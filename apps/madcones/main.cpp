@@ -1,0 +1,107 @@
+// madcones: globally optimal cone singularities for conformal flattening (MAD, Soliman,
+// Slepčev & Crane 2018) on a triangle mesh. Thin front end: parses options, then run().
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <iostream>
+
+#include "apps/madcones/run.hpp"
+#include "control/backend_factory.hpp"
+#include "problems/cones/variant_factory.hpp"
+
+using namespace madcones;
+
+namespace {
+std::string join(const std::vector<std::string>& v) {
+    std::string s;
+    for (const auto& x : v) s += (s.empty() ? "" : "|") + x;
+    return s;
+}
+
+// CLI11 validator: a finite number > 0 (rejects NaN and inf, which CLI11's ranges accept).
+const auto PositiveFinite = CLI::Validator(
+    [](std::string& s) -> std::string {
+        try {
+            size_t used = 0;
+            const double v = std::stod(s, &used);
+            if (used != s.size() || !std::isfinite(v) || v <= 0) return "must be a finite number > 0, got " + s;
+        } catch (...) {
+            return "must be a finite number > 0, got " + s;
+        }
+        return {};
+    },
+    "POSITIVE");
+}  // namespace
+
+int main(int argc, char** argv) {
+    app::RunOptions o;
+    for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+
+    CLI::App cli{"madcones: globally optimal cone singularities for conformal flattening.\n"
+                 "Places cones minimising area distortion (Soliman, Slepčev & Crane 2018) and\n"
+                 "certifies global optimality with the duality gap of the convex problem.",
+                 "madcones"};
+    cli.footer(
+        "Examples:\n"
+        "  madcones cow.off                          closed surface, λ = 0.5, summary only\n"
+        "  madcones cow.off --output results/cow     also write .h5 .xdmf .msh .cones.txt .png\n"
+        "  madcones lion-head.off --variant optimal-dirichlet --lambda 0.2 --json\n"
+        "  madcones face.obj --variant convex --positive-cones --output out/face\n"
+        "  madcones brain.ply --free-cones 0 --angle-bounds 0,1.5708 --backend eigen\n"
+        "λ is posed on the mesh scaled to unit area; energies are reported there too.\n"
+        "Cone angles are angle defects φ in radians (positive: the flattening's cone angle 2π − φ).");
+    cli.add_option("input", o.input, "mesh file (.obj .off .ply .stl .msh)")->required();
+    cli.add_option("-l,--lambda", o.lambda, "sparsity weight λ > 0 on the unit-area mesh (fewer cones when larger)")
+        ->check(PositiveFinite)
+        ->capture_default_str();
+    cli.add_option("-v,--variant", o.variant, "boundary treatment: " + join(problems::variant_names()))
+        ->check(CLI::IsMember(problems::variant_names()))
+        ->capture_default_str();
+    cli.add_option("-s,--steps", o.steps, "Moreau–Yosida steps N: γ = 10⁰ … 10⁻ᴺ")->check(CLI::Range(0, 30))->capture_default_str();
+    cli.add_flag("--stage2-only", o.stage2_only, "skip the Moreau–Yosida continuation (to measure what it buys)");
+    cli.add_option("-b,--backend", o.backend, "linear solver: " + join(control::backend_names()))
+        ->check(CLI::IsMember(control::backend_names()))
+        ->capture_default_str();
+    cli.add_option("-o,--output", o.output_prefix, "write PREFIX.h5 .xdmf .msh .cones.txt and pictures");
+    cli.add_option("--cone-weight", o.cone_weight_file, "file: per-vertex cost w_R of a cone (§8.1)");
+    cli.add_option("--distortion-weight", o.distortion_weight_file, "file: per-vertex weight w_E of the distortion");
+    cli.add_flag("--feature-size-weights", o.feature_size_weights, "w_E = r, w_R = 1/r from the local feature size (§8.1)");
+    cli.add_option("--no-cone-mask", o.no_cone_file, "file: per-vertex 0/1, 1 = no cone allowed here (complement of U_R)");
+    cli.add_option("--free-cones", o.free_cones, "vertex indices of prescribed cones with free angles (§8.1)")->delimiter(',');
+    cli.add_option("--free-cones-file", o.free_cones_file, "file with vertex indices of free cones");
+    auto* bounds = cli.add_option_function<std::vector<double>>(
+        "--angle-bounds",
+        [&o](const std::vector<double>& v) {
+            if (v.size() != 2 || !(v[0] <= 0 && v[1] >= 0) || std::isnan(v[0]) || std::isnan(v[1]))
+                throw CLI::ValidationError("--angle-bounds", "need LO,HI with LO ≤ 0 ≤ HI (radians)");
+            o.angle_lower = v[0];
+            o.angle_upper = v[1];
+        },
+        "LO,HI bounds on every cone angle in radians (§8.2)");
+    bounds->delimiter(',')->expected(2);
+    cli.add_flag_callback("--positive-cones", [&o] { o.angle_lower = 0.0; }, "only positive cones (angle defect ≥ 0)")
+        ->excludes(bounds);
+    cli.add_flag_callback("--no-cones", [&o] { o.allow_cones = false; }, "the no-cone reference (Fig. 10a): optimise the boundary only");
+    cli.add_option("--boundary-lambda", o.boundary_lambda, "corner penalty of the polygonal variant (default: λ)")->check(PositiveFinite);
+    cli.add_option("--cone-tolerance", o.cone_tolerance, "|φ| above this is a cone")->check(PositiveFinite)->capture_default_str();
+    cli.add_flag_callback("--no-reoptimize", [&o] { o.reoptimize = false; }, "do not re-optimise angles on the merged cones");
+    cli.add_flag("--one-based", o.one_based, "1-based vertex indices in .cones.txt and --free-cones");
+    cli.add_flag_callback("--no-pictures", [&o] { o.pictures = false; }, "do not render PNG pictures with --output");
+    cli.add_flag("--json", o.json, "print one JSON object as the last line of stdout");
+    cli.add_flag("-q,--quiet", o.quiet, "no progress output on stderr");
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::ParseError& e) {
+        std::cerr << "madcones: error: " << e.what() << " (see madcones --help)\n";
+        return 2;
+    }
+    try {
+        return app::run(o);
+    } catch (const std::exception& e) {
+        std::cerr << "madcones: error: " << e.what() << "\n";
+        return 1;
+    }
+}

@@ -1,0 +1,33 @@
+#include "control/backend_factory.hpp"
+
+#include <stdexcept>
+
+#include "control/cholmod_backend.hpp"
+#include "control/eigen_backend.hpp"
+#if __has_include("control/petsc_backend.hpp")
+#include "control/petsc_backend.hpp"
+#define MADCONES_HAVE_PETSC_BACKEND 1
+#endif
+
+namespace madcones::control {
+
+std::vector<std::string> backend_names() {
+#ifdef MADCONES_HAVE_PETSC_BACKEND
+    return {"cholmod", "eigen", "petsc"};
+#else
+    return {"cholmod", "eigen"};
+#endif
+}
+
+std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name) {
+    if (name == "cholmod") return std::make_unique<CholmodBackend>();
+    if (name == "eigen") return std::make_unique<EigenUnreducedBackend>();
+#ifdef MADCONES_HAVE_PETSC_BACKEND
+    if (name == "petsc") return std::make_unique<PetscBackend>();
+#endif
+    std::string known;
+    for (const auto& n : backend_names()) known += (known.empty() ? "" : ", ") + n;
+    throw std::invalid_argument("unknown backend '" + name + "' (known: " + known + ")");
+}
+
+}  // namespace madcones::control

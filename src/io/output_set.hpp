@@ -1,0 +1,35 @@
+#pragma once
+// All-or-nothing output of several files: each file is written to a temporary name in its
+// target directory, and only commit() renames them into place. If anything fails before
+// commit (or the object is destroyed without it), every temporary is removed, so a failed
+// run leaves no partial or mismatched result files behind.
+#include <filesystem>
+#include <vector>
+
+namespace madcones::io {
+
+class OutputSet {
+public:
+    OutputSet() = default;
+    OutputSet(const OutputSet&) = delete;
+    OutputSet& operator=(const OutputSet&) = delete;
+    ~OutputSet();
+
+    // Throws std::runtime_error ("DIR: not a writable directory") if the directory of
+    // `final_path` does not exist or cannot be written; call it before long computations.
+    static void check_writable(const std::filesystem::path& final_path);
+
+    // Temporary path to write `final_path` to (same directory and extension).
+    std::filesystem::path stage(const std::filesystem::path& final_path);
+    void commit();
+    const std::vector<std::filesystem::path>& committed() const { return committed_; }
+
+private:
+    struct Entry {
+        std::filesystem::path temporary, final_path;
+    };
+    std::vector<Entry> entries_;
+    std::vector<std::filesystem::path> committed_;
+};
+
+}  // namespace madcones::io

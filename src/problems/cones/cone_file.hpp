@@ -1,0 +1,26 @@
+#pragma once
+// Cone lists as plain text, readable by CEPS-style tools: one cone per line,
+// "vertex_index angle_defect_radians", '#' header lines stating the index base, the mesh
+// file and λ (NOTES §6: tools in the wild disagree on the base, so it is always stated).
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "problems/cones/cone_extraction.hpp"
+
+namespace madcones::problems {
+
+struct ConeFileHeader {
+    std::string mesh_file;
+    std::string variant;
+    double lambda = 0;
+    std::string configuration;  // e.g. "re-optimised on merged support"
+};
+
+void write_cone_file(const std::filesystem::path& path, const std::vector<Cone>& cones, const ConeFileHeader& header,
+                     int index_base = 0);
+// Reads a file written by write_cone_file (or any "index angle" list with '#' comments);
+// the base is taken from the "# index base N" header if present, else `default_base`.
+std::vector<Cone> read_cone_file(const std::filesystem::path& path, int default_base = 0);
+
+}  // namespace madcones::problems

@@ -1,0 +1,78 @@
+#include "problems/cones/cone_solver.hpp"
+
+#include <stdexcept>
+
+#include "control/semismooth_newton.hpp"
+#include "control/state_solve.hpp"
+
+namespace madcones::problems {
+
+namespace {
+
+// Engine control vector for a cone set, keeping the boundary-data sites of `reference`.
+fem::Vector control_with_cones(const ConeProblem& p, const std::vector<Cone>& cones, const fem::Vector& reference) {
+    fem::Vector mu = reference;
+    for (int k = 0; k < p.num_sites(); ++k)
+        if (p.site_kind(k) == SiteKind::cone) mu[k] = 0.0;
+    for (const Cone& c : cones) {
+        const int k = p.site_of_vertex(c.vertex);
+        if (k < 0) throw std::logic_error("cone at a vertex without a site");
+        mu[k] += c.angle;
+    }
+    return mu;
+}
+
+ConeConfiguration configuration(const ConeProblem& p, std::vector<Cone> cones, const fem::Vector& u,
+                                const fem::Vector& phi, const fem::Vector& mu) {
+    ConeConfiguration c;
+    c.fields = p.fields(u, phi, mu);
+    c.energy = c.fields.energy;
+    c.total_angle = total_angle(cones);
+    c.cones = std::move(cones);
+    return c;
+}
+
+}  // namespace
+
+ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend& backend, const ConeSolveOptions& options) {
+    ConeResult r;
+    r.variant = problem.variant();
+    r.lambda = problem.settings().lambda;
+    r.solve = control::solve(problem.control_problem(), backend, options.solver);
+
+    const fem::Vector cone_mu = problem.fields(r.solve).mu;  // cone sites only, per vertex
+    r.raw = configuration(problem, extract_cones(cone_mu, options.cone_tolerance), r.solve.u, r.solve.phi, r.solve.mu);
+    r.clusters = cluster_cones(r.raw.cones, problem.geometry());
+
+    // Merged cones: same boundary data, state re-solved (no optimisation).
+    const auto merged = merged_cones(r.clusters);
+    const fem::Vector mu_merged = control_with_cones(problem, merged, r.solve.mu);
+    const fem::Vector u_merged = control::solve_state(problem.control_problem(), mu_merged);
+    r.merged = configuration(problem, merged, u_merged, fem::Vector::Zero(mu_merged.size()), mu_merged);
+
+    if (!options.reoptimize) {
+        r.reoptimization_note = "disabled";
+        return r;
+    }
+    // Even with nothing merged re-optimising lowers the energy: it drops the λ-shrinkage of
+    // the angles, keeping the support the convex problem chose.
+    std::vector<int> support;
+    for (const Cone& c : merged) support.push_back(c.vertex);
+    try {
+        const control::ControlProblem restricted = problem.restricted_to_support(support);
+        control::SolverOptions opt = options.solver;
+        opt.monitor = nullptr;
+        const control::SolveResult s = control::solve(restricted, backend, opt);
+        if (!s.converged) throw std::runtime_error("re-optimisation did not converge");
+        const fem::Vector cone_angles = problem.fields(s).mu;
+        std::vector<Cone> cones;
+        for (const Cone& c : merged) cones.push_back({c.vertex, cone_angles[c.vertex]});
+        r.reoptimized = configuration(problem, cones, s.u, s.phi, s.mu);
+        r.reoptimization_linear_solves = s.linear_solves;
+    } catch (const std::exception& e) {
+        r.reoptimization_note = e.what();
+    }
+    return r;
+}
+
+}  // namespace madcones::problems

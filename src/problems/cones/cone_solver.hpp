@@ -1,0 +1,46 @@
+#pragma once
+// The whole cone computation for one problem instance: the certified convex solve, cone
+// extraction, cluster merging with the energy change it causes, and (optionally) the
+// re-optimisation of the angles on the merged support. Every configuration is reported with
+// its energy, so a user sees what merging cost and what re-optimising recovered.
+#include <optional>
+
+#include "control/newton_system.hpp"
+#include "problems/cones/cone_extraction.hpp"
+#include "problems/cones/cone_problem.hpp"
+
+namespace madcones::problems {
+
+struct ConeSolveOptions {
+    control::SolverOptions solver;
+    double cone_tolerance = 1e-12;  // |μ| above this is a cone (§6.1)
+    bool reoptimize = true;         // re-optimise the angles on the merged support
+};
+
+// A cone set with the fields and energy it produces (every other control at its optimum).
+struct ConeConfiguration {
+    std::vector<Cone> cones;
+    ConeFields fields;
+    double energy = 0;
+    double total_angle = 0;  // Σ|φ|
+};
+
+struct ConeResult {
+    std::string variant;
+    double lambda = 0;
+    control::SolveResult solve;  // the convex problem: certificate, history, timings
+    ConeConfiguration raw;       // the convex optimum's cones
+    std::vector<ConeCluster> clusters;
+    ConeConfiguration merged;                  // one cone per cluster, state re-solved
+    std::optional<ConeConfiguration> reoptimized;  // best angles on the merged support
+    std::string reoptimization_note;           // why it was skipped, if it was
+    int reoptimization_linear_solves = 0;
+    double objective() const { return solve.certificate.primal; }
+    // The configuration the user should use: re-optimised if available, else merged.
+    const ConeConfiguration& final_configuration() const { return reoptimized ? *reoptimized : merged; }
+};
+
+ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend& backend,
+                       const ConeSolveOptions& options = {});
+
+}  // namespace madcones::problems

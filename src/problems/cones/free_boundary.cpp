@@ -1,0 +1,65 @@
+#include "problems/cones/free_boundary.hpp"
+
+#include <limits>
+#include <stdexcept>
+
+namespace madcones::problems {
+
+namespace {
+constexpr double kInf = std::numeric_limits<double>::infinity();
+}
+
+FreeBoundaryConeProblem::FreeBoundaryConeProblem(const fem::MeshGeometry& geometry, ConeSettings settings, Term boundary_term)
+    : ConeProblem(geometry, std::move(settings)) {
+    const fem::Topology& top = geometry.topology();
+    if (top.is_closed()) throw std::invalid_argument("this variant needs a mesh with boundary");
+    const int n = geometry.mesh().num_vertices();
+    std::vector<int> vertices(n);
+    std::vector<SiteKind> kinds(n);
+    int nb = 0;
+    for (int v = 0; v < n; ++v) {
+        vertices[v] = v;
+        kinds[v] = top.is_boundary_vertex(v) ? SiteKind::boundary_data : SiteKind::cone;
+        nb += top.is_boundary_vertex(v);
+    }
+    set_sites(vertices, kinds);
+    problem_.A = geometry.cotan_laplacian();
+    problem_.W = geometry.lumped_mass().cwiseProduct(distortion_weight());
+    problem_.f = geometry.angle_defect() + geometry.geodesic_curvature();
+    problem_.kernel = fem::Vector::Ones(n);
+    problem_.regularizer = site_regularizer(std::vector<Term>(nb, boundary_term));
+}
+
+ConeFields FreeBoundaryConeProblem::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {
+    ConeFields out;
+    out.u = u;
+    out.log_scale = -u;
+    out.phi = phi;
+    out.mu = mu;
+    out.boundary_curvature = fem::Vector::Zero(u.size());
+    for (int v = 0; v < u.size(); ++v)
+        if (site_kind(v) == SiteKind::boundary_data) {
+            out.boundary_curvature[v] = mu[v];
+            out.mu[v] = 0.0;
+        }
+    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
+    return out;
+}
+
+NeumannCones::NeumannCones(const fem::MeshGeometry& g, ConeSettings s)
+    : FreeBoundaryConeProblem(g, std::move(s), Term{0.0, -kInf, kInf}) {}
+
+OptimalDirichletCones::OptimalDirichletCones(const fem::MeshGeometry& g, ConeSettings s)
+    : FreeBoundaryConeProblem(g, std::move(s), Term{0.0, -kInf, kInf}) {}
+
+namespace {
+double boundary_lambda(const ConeSettings& s) { return s.boundary_lambda < 0 ? s.lambda : s.boundary_lambda; }
+}  // namespace
+
+PolygonalBoundaryCones::PolygonalBoundaryCones(const fem::MeshGeometry& g, ConeSettings s)
+    : FreeBoundaryConeProblem(g, s, Term{boundary_lambda(s), -kInf, kInf}) {}
+
+ConvexBoundaryCones::ConvexBoundaryCones(const fem::MeshGeometry& g, ConeSettings s)
+    : FreeBoundaryConeProblem(g, std::move(s), Term{0.0, 0.0, kInf}) {}
+
+}  // namespace madcones::problems

@@ -1,0 +1,27 @@
+#include "problems/cones/variant_factory.hpp"
+
+#include <stdexcept>
+
+#include "problems/cones/closed_surface.hpp"
+#include "problems/cones/dirichlet.hpp"
+#include "problems/cones/free_boundary.hpp"
+
+namespace madcones::problems {
+
+std::vector<std::string> variant_names() {
+    return {"auto", "closed", "dirichlet", "optimal-dirichlet", "neumann", "polygonal", "convex"};
+}
+
+std::unique_ptr<ConeProblem> make_cone_problem(const std::string& variant, const fem::MeshGeometry& g, ConeSettings s) {
+    std::string v = variant;
+    if (v == "auto") v = g.topology().is_closed() ? "closed" : "dirichlet";
+    if (v == "closed") return std::make_unique<ClosedSurfaceCones>(g, std::move(s));
+    if (v == "dirichlet") return std::make_unique<DirichletCones>(g, std::move(s));
+    if (v == "optimal-dirichlet") return std::make_unique<OptimalDirichletCones>(g, std::move(s));
+    if (v == "neumann") return std::make_unique<NeumannCones>(g, std::move(s));
+    if (v == "polygonal") return std::make_unique<PolygonalBoundaryCones>(g, std::move(s));
+    if (v == "convex") return std::make_unique<ConvexBoundaryCones>(g, std::move(s));
+    throw std::invalid_argument("unknown variant '" + variant + "'");
+}
+
+}  // namespace madcones::problems
