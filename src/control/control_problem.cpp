@@ -19,7 +19,23 @@ void ControlProblem::check() const {
         const double scale = A.cwiseAbs().sum() / n + 1e-300;
         if ((A * *kernel).cwiseAbs().maxCoeff() > 1e-9 * scale * kernel->cwiseAbs().maxCoeff())
             throw std::invalid_argument("control problem: A z ≠ 0 for the declared kernel vector");
+        const auto [lo, hi] = kernel_balance_range();
+        const double target = kernel->dot(f);
+        if (target < lo - 1e-12 * std::abs(target) || target > hi + 1e-12 * std::abs(target))
+            throw std::invalid_argument("control problem is infeasible: zᵀμ must equal zᵀf = " + std::to_string(target) +
+                                        " but the regularizer allows only [" + std::to_string(lo) + ", " +
+                                        std::to_string(hi) + "]");
     }
+}
+
+std::pair<double, double> ControlProblem::kernel_balance_range() const {
+    double lo = 0.0, hi = 0.0;
+    for (int i = 0; i < size(); ++i) {
+        const auto [a, b] = regularizer->domain(i);
+        lo += (*kernel)[i] * a;
+        hi += (*kernel)[i] * b;
+    }
+    return {lo, hi};
 }
 
 }  // namespace madcones::control

@@ -36,8 +36,11 @@ struct ControlProblem {
 
     int size() const { return static_cast<int>(f.size()); }
     Vector target() const { return y_target.size() ? y_target : Vector::Zero(size()); }
-    // Throws std::invalid_argument describing the first inconsistency found.
+    // Throws std::invalid_argument describing the first inconsistency found, including an
+    // infeasible kernel balance (the controls' bounds cannot make zᵀμ = zᵀf).
     void check() const;
+    // Range of zᵀμ over the regularizer's domain (requires a kernel).
+    std::pair<double, double> kernel_balance_range() const;
 };
 
 }  // namespace madcones::control

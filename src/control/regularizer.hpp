@@ -15,10 +15,13 @@
 #include <limits>
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "control/linear_algebra.hpp"
 
 namespace madcones::control {
+
+inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 struct ProxValue {
     double value;  // prox_{t r}(v)
@@ -34,6 +37,8 @@ public:
     virtual double conjugate(int i, double phi) const = 0;
     virtual ProxValue prox(int i, double v, double t) const = 0;
     virtual double project_dual(int i, double phi) const = 0;
+    // Closed interval containing dom r_i (where r_i < ∞); used to detect infeasible problems.
+    virtual std::pair<double, double> domain(int) const { return {-kInfinity, kInfinity}; }
 
     // Sums over all indices (convenience; +∞ if any term is).
     double total_value(const Vector& mu) const;
@@ -42,8 +47,6 @@ public:
     // large numbers cancel; it is the duality gap when the state equations hold (NOTES §2).
     double fenchel_young_gap(const Vector& mu, const Vector& phi) const;
 };
-
-inline constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 // r_i(μ) = c_i |μ| + indicator(lo_i ≤ μ ≤ hi_i), the one family that covers the measure norm
 // (weighted, with exclusion masks and zero-cost free sites), bounded cone angles, and pure
@@ -58,6 +61,7 @@ public:
     double conjugate(int i, double phi) const override;
     ProxValue prox(int i, double v, double t) const override;
     double project_dual(int i, double phi) const override;
+    std::pair<double, double> domain(int i) const override { return {lower_[i], upper_[i]}; }
 
     const Vector& cost() const { return cost_; }
     const Vector& lower() const { return lower_; }

@@ -164,6 +164,17 @@ private:
             x = trial(x, s, 1.0, gamma);
             return 1.0;
         }
+        // Θ_γ is a convex piecewise quadratic and the Newton step minimises the quadratic of
+        // the current piece; if the full step stays on that piece (same active set) it is the
+        // exact minimiser, whatever round-off (amplified by 1/γ) does to Armijo's test.
+        {
+            Iterate y = trial(x, s, 1.0, gamma);
+            const Evaluation ey = evaluate(y, gamma);
+            if (ActiveSet::classify(ey.prox_value, ey.slope).changes_from(ActiveSet::classify(e.prox_value, e.slope)) == 0) {
+                x = std::move(y);
+                return 1.0;
+            }
+        }
         const double theta0 = stage1_objective(x, gamma);
         const double slope = e.r_state.dot(s.dphi);  // directional derivative of Θ_γ
         double alpha = 1.0;

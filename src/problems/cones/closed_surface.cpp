@@ -17,6 +17,7 @@ ClosedSurfaceCones::ClosedSurfaceCones(const fem::MeshGeometry& geometry, ConeSe
     problem_.f = geometry.angle_defect();
     problem_.kernel = fem::Vector::Ones(n);
     problem_.regularizer = site_regularizer();
+    check_gauss_bonnet_feasible();
 }
 
 ConeFields ClosedSurfaceCones::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {

@@ -1,6 +1,8 @@
 #include "problems/cones/cone_problem.hpp"
 
 #include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace madcones::problems {
@@ -65,6 +67,23 @@ std::shared_ptr<const control::Regularizer> ConeProblem::site_regularizer(const 
         hi[j] = t.upper;
     }
     return std::make_shared<control::WeightedL1WithBounds>(cost, lo, hi, "cone measure norm");
+}
+
+void ConeProblem::check_gauss_bonnet_feasible() const {
+    const auto [lo, hi] = problem_.kernel_balance_range();
+    const double total = problem_.kernel->dot(problem_.f);
+    const double tol = 1e-9 * (1 + std::abs(total));
+    if (total >= lo - tol && total <= hi + tol) return;
+    const int chi = geometry_.topology().euler_characteristic();
+    auto fmt = [](double x) {
+        char buf[32];
+        std::snprintf(buf, sizeof buf, "%.4gπ", x / std::numbers::pi);
+        return std::string(buf);
+    };
+    throw std::invalid_argument("infeasible: Gauss–Bonnet needs the cones" +
+                                std::string(geometry_.topology().is_closed() ? "" : " and the boundary turning") + " to total 2πχ = " +
+                                fmt(total) + " (χ = " + std::to_string(chi) + "), but the angle bounds and masks allow only [" +
+                                fmt(lo) + ", " + fmt(hi) + "]");
 }
 
 control::ControlProblem ConeProblem::restricted_to_support(const std::vector<int>& cone_vertices) const {

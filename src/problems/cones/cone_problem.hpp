@@ -58,6 +58,9 @@ public:
 protected:
     fem::Vector distortion_weight() const;  // w_E (defaults filled in)
     fem::Vector cone_weight() const;        // w_R with free cones at zero cost
+    // For variants with the kernel: Gauss–Bonnet (Σ cones + Σ boundary turning = 2πχ) must
+    // be reachable within the angle bounds and masks; throws std::invalid_argument saying so.
+    void check_gauss_bonnet_feasible() const;
     // Registers the engine's index map; `kinds` parallel to `vertices`.
     void set_sites(std::vector<int> vertices, std::vector<SiteKind> kinds);
     // Bounded measure norm with the settings' weights, bounds and masks over the cone sites;

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "control/semismooth_newton.hpp"
+#include <chrono>
 #include "control/state_solve.hpp"
 
 namespace madcones::problems {
@@ -60,9 +61,13 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     for (const Cone& c : merged) support.push_back(c.vertex);
     try {
         const control::ControlProblem restricted = problem.restricted_to_support(support);
+        // On a fixed support the problem is a linear one in disguise (support sites free,
+        // others pinned at 0): Stage II alone from the convex optimum finishes in a step or two.
         control::SolverOptions opt = options.solver;
         opt.monitor = nullptr;
-        const control::SolveResult s = control::solve(restricted, backend, opt);
+        opt.gammas.clear();
+        const control::SolveResult s =
+            control::solve(restricted, backend, opt, control::InitialGuess{r.solve.u, r.solve.phi, mu_merged});
         if (!s.converged) throw std::runtime_error("re-optimisation did not converge");
         const fem::Vector cone_angles = problem.fields(s).mu;
         std::vector<Cone> cones;

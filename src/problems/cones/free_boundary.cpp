@@ -28,6 +28,7 @@ FreeBoundaryConeProblem::FreeBoundaryConeProblem(const fem::MeshGeometry& geomet
     problem_.f = geometry.angle_defect() + geometry.geodesic_curvature();
     problem_.kernel = fem::Vector::Ones(n);
     problem_.regularizer = site_regularizer(std::vector<Term>(nb, boundary_term));
+    check_gauss_bonnet_feasible();
 }
 
 ConeFields FreeBoundaryConeProblem::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {

@@ -1,0 +1,9 @@
+add_executable(test_problems_cones
+  test_reference_values.cpp
+  test_variants.cpp
+  test_extraction.cpp
+  test_invariance.cpp
+)
+target_link_libraries(test_problems_cones PRIVATE problems io test_main)
+target_compile_definitions(test_problems_cones PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
+catch_discover_tests(test_problems_cones PROPERTIES LABELS cones)

@@ -1,0 +1,48 @@
+// The reference values of NOTES §4 (an independent implementation; unit area, lumped mass,
+// λ = 0.5 unless stated, N = 10; boundary meshes with u = 0 on the boundary), to ≥ 8
+// significant digits, with the certificate of every solve.
+#include <numbers>
+
+#include "cgal_mesh.hpp"
+#include "control/cholmod_backend.hpp"
+#include "problems/cones/cone_solver.hpp"
+#include "problems/cones/variant_factory.hpp"
+
+using namespace madcones;
+
+TEST_CASE("NOTES §4 reference objectives, energies, cone counts and total angles", "[cones][reference]") {
+    struct Row {
+        const char* mesh;
+        double lambda, objective, energy;
+        int cones;
+        double total_over_pi;
+    };
+    const Row rows[] = {
+        {"cow.off", 0.5, 8.1705759129, 1.8873906057, 9, 4.0},
+        {"bull.off", 0.5, 8.5734870834, 2.2903017763, 9, 4.0},
+        {"homer.off", 0.5, 6.7274339373, 0.4442486301, 18, 4.0},
+        {"knot.off", 0.5, 0.1327113996, 0.1327113996, 0, 0.0},
+        {"elephant.off", 0.5, 13.504052041, 0.9376814270, 40, 8.0},
+        {"lion-head.off", 0.5, 1.8867302903, 1.2407172299, 2, 0.41126},
+        {"mushroom.off", 0.1, 0.44115821123, 0.1160366693, 13, 1.03489},
+    };
+    for (const Row& row : rows) {
+        INFO(row.mesh);
+        auto m = test::load_cgal(row.mesh);
+        problems::ConeSettings s;
+        s.lambda = row.lambda;
+        auto problem = problems::make_cone_problem("auto", *m->geometry, s);
+        control::CholmodBackend backend;
+        const auto r = problems::solve_cones(*problem, backend);
+        REQUIRE(r.solve.converged);
+        CHECK(r.objective() == Approx(row.objective).epsilon(5e-9));
+        CHECK(r.raw.energy == Approx(row.energy).epsilon(5e-9));
+        CHECK(static_cast<int>(r.raw.cones.size()) == row.cones);
+        CHECK(r.raw.total_angle / std::numbers::pi == Approx(row.total_over_pi).margin(5e-6));  // table has 5 decimals
+        CHECK(r.solve.certificate.relative_gap() <= 1e-9);
+        CHECK(r.solve.certificate.relative_gap() >= -1e-12);
+        CHECK(r.solve.certificate.kkt_residual() <= 1e-10);
+        // The independent implementation needed 30–49 linear solves.
+        CHECK(r.solve.linear_solves <= 60);
+    }
+}
