@@ -14,9 +14,11 @@ void write_atomically(const std::filesystem::path& path, const std::function<voi
     // Hidden, unique per process and call: concurrent writers never share a temporary.
     static std::atomic<unsigned> counter{0};
     const std::filesystem::path dir = path.has_parent_path() ? path.parent_path() : std::filesystem::path(".");
-    const std::filesystem::path temporary =
-        dir / ("." + path.stem().string() + ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++) +
-               path.extension().string());
+    std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on "." + string
+    name += path.stem().string();
+    name += ".partial-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+    name += path.extension().string();
+    const std::filesystem::path temporary = dir / name;
     try {
         write_to(temporary);
     } catch (...) {

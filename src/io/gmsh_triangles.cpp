@@ -23,8 +23,10 @@ void reject_other_surface_elements(const std::string& source) {
         int dim = 0, order = 0, num_nodes = 0, num_primary = 0;
         std::vector<double> local;
         gmsh::model::mesh::getElementProperties(type, name, dim, order, num_nodes, local, num_primary);
-        throw MeshInputError(source, "contains " + name + " elements (" + std::to_string(num_nodes) +
-                                         " nodes); only 3-node triangles are supported");
+        std::string problem = "contains ";  // built piecewise: GCC 12 -Wrestrict false positive
+        problem += name;
+        problem += " elements (Gmsh element type " + std::to_string(type) + "); only 3-node triangles are supported";
+        throw MeshInputError(source, problem);
     }
 }
 }  // namespace

@@ -87,8 +87,9 @@ Work make_work(RawMesh&& raw) {
     return w;
 }
 
-// Keeps the vertices with keep[v] (in order) and renumbers the triangles; new_index[v] is
-// v's new index (or -1).
+// Renumbers vertex v to new_index[v] (-1: dropped; several vertices may share one new
+// index when merging). New indices must first appear in increasing order of v, so the
+// first vertex mapped to each new index supplies its position and label.
 void compact_vertices(Work& w, const std::vector<int>& new_index) {
     std::vector<Point> vertices;
     std::vector<long long> labels;
