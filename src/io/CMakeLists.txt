@@ -15,6 +15,9 @@ add_library(io
   gmsh_session.cpp
   gmsh_triangles.cpp
   gmsh_shapes.cpp
+  hdf5_file.cpp xdmf_writer.cpp msh_views.cpp
+  output_set.cpp
+  vertex_data.cpp
 )
 target_include_directories(io PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(io PUBLIC fem PRIVATE OpenMeshCore gmsh::gmsh)
+target_link_libraries(io PUBLIC fem PRIVATE OpenMeshCore gmsh::gmsh PkgConfig::HDF5)

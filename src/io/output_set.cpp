@@ -30,8 +30,12 @@ fs::path OutputSet::stage(const fs::path& final_path) {
     check_writable(final_path);
     static std::mt19937_64 rng{std::random_device{}()};
     const fs::path dir = directory_of(final_path);
-    fs::path tmp = dir / ("." + final_path.stem().string() + ".tmp" + std::to_string(rng() % 1000000000) +
-                          final_path.extension().string());
+    std::string name = ".";
+    name += final_path.stem().string();
+    name += ".tmp";
+    name += std::to_string(rng() % 1000000000);
+    name += final_path.extension().string();
+    const fs::path tmp = dir / name;
     entries_.push_back({tmp, final_path});
     return tmp;
 }
