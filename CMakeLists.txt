@@ -19,6 +19,7 @@ if(MADCONES_SANITIZE)
 endif()
 
 include(cmake/Dependencies.cmake)
+include(cmake/Version.cmake)
 
 add_subdirectory(src/fem)
 add_subdirectory(src/io)

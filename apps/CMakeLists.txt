@@ -6,3 +6,8 @@ add_executable(madcones
 )
 target_include_directories(madcones PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(madcones PRIVATE problems io control fem CLI11::CLI11)
+target_include_directories(madcones PRIVATE ${PROJECT_BINARY_DIR}/generated)
+
+# The picture renderer (Python, Debian's h5py + matplotlib), beside the executables so the
+# madcones app finds it.
+configure_file(${PROJECT_SOURCE_DIR}/scripts/madcones_render.py ${CMAKE_CURRENT_BINARY_DIR}/madcones-render COPYONLY)

@@ -25,7 +25,12 @@ public:
         first_ = false;
         return *this;
     }
-    std::string str() const { return "{" + body_.str() + "}"; }
+    std::string str() const {
+        std::string out(1, '{');
+        out += body_.str();
+        out += '}';
+        return out;
+    }
 
     static std::string quote(const std::string& s) {
         std::string out = "\"";
@@ -45,7 +50,8 @@ public:
                     }
             }
         }
-        return out + "\"";
+        out += '"';
+        return out;
     }
 
 private:

@@ -6,6 +6,7 @@
 
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
+#include "control/petsc_session.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 using namespace madcones;
@@ -13,7 +14,10 @@ using namespace madcones;
 namespace {
 std::string join(const std::vector<std::string>& v) {
     std::string s;
-    for (const auto& x : v) s += (s.empty() ? "" : "|") + x;
+    for (const auto& x : v) {
+        if (!s.empty()) s += '|';
+        s += x;
+    }
     return s;
 }
 
@@ -34,7 +38,10 @@ const auto PositiveFinite = CLI::Validator(
 
 int main(int argc, char** argv) {
     app::RunOptions o;
-    for (int i = 0; i < argc; ++i) o.command_line += (i ? " " : "") + std::string(argv[i]);
+    for (int i = 0; i < argc; ++i) {
+        if (i) o.command_line += ' ';
+        o.command_line += argv[i];
+    }
 
     CLI::App cli{"madcones: globally optimal cone singularities for conformal flattening.\n"
                  "Places cones minimising area distortion (Soliman, Slepčev & Crane 2018) and\n"
@@ -88,6 +95,8 @@ int main(int argc, char** argv) {
     cli.add_flag_callback("--no-pictures", [&o] { o.pictures = false; }, "do not render PNG pictures with --output");
     cli.add_flag("--json", o.json, "print one JSON object as the last line of stdout");
     cli.add_flag("-q,--quiet", o.quiet, "no progress output on stderr");
+    std::vector<std::string> petsc_extra;
+    cli.add_option("petsc_options", petsc_extra, "after --: PETSc options for --backend petsc (e.g. -- -madcones_ksp_type cg)");
     try {
         cli.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -98,7 +107,21 @@ int main(int argc, char** argv) {
         std::cerr << "madcones: error: " << e.what() << " (see madcones --help)\n";
         return 2;
     }
+    if (!petsc_extra.empty() && o.backend != "petsc") {
+        std::cerr << "madcones: error: unexpected argument '" << petsc_extra.front()
+                  << "' (options after -- are for --backend petsc)\n";
+        return 2;
+    }
     try {
+        // PETSc reads its options database (e.g. -madcones_ksp_type cg) from the arguments
+        // after "--" and from PETSC_OPTIONS; the session finalises PETSc (and MPI) at exit.
+        std::vector<char*> petsc_args{argv[0]};
+        for (const auto& a : petsc_extra) petsc_args.push_back(const_cast<char*>(a.c_str()));
+        int petsc_argc = static_cast<int>(petsc_args.size());
+        petsc_args.push_back(nullptr);  // MPI_Init walks argv up to its null terminator
+        char** petsc_argv = petsc_args.data();
+        std::unique_ptr<control::PetscSession> petsc;
+        if (o.backend == "petsc") petsc = std::make_unique<control::PetscSession>(petsc_argc, petsc_argv);
         return app::run(o);
     } catch (const std::exception& e) {
         std::cerr << "madcones: error: " << e.what() << "\n";

@@ -1,18 +1,104 @@
 #include "apps/madcones/result_files.hpp"
 
+#include <chrono>
+#include <cstdlib>
+#include <ctime>
+#include <iostream>
+
+#include "apps/madcones/shell.hpp"
+#include "io/msh_views.hpp"
 #include "io/output_set.hpp"
+#include "madcones/version.hpp"
 #include "problems/cones/cone_file.hpp"
+#include "problems/cones/results_file.hpp"
 
 namespace madcones::app {
 
+namespace {
+
+std::vector<problems::Parameter> parameters_of(const RunOptions& o, const problems::ConeResult& r) {
+    using I = std::int64_t;
+    std::vector<problems::Parameter> p = {
+        {"lambda", o.lambda},
+        {"variant", r.variant},
+        {"variant_requested", o.variant},
+        {"backend", o.backend},
+        {"steps", I(o.steps)},
+        {"stage2_only", I(o.stage2_only)},
+        {"cone_tolerance", o.cone_tolerance},
+        {"reoptimize", I(o.reoptimize)},
+        {"allow_cones", I(o.allow_cones)},
+        {"angle_lower", o.angle_lower.value_or(-INFINITY)},
+        {"angle_upper", o.angle_upper.value_or(INFINITY)},
+        {"boundary_lambda", o.boundary_lambda < 0 ? o.lambda : o.boundary_lambda},
+        {"feature_size_weights", I(o.feature_size_weights)},
+        {"feature_size_epsilon", o.feature_size_epsilon},
+        {"cone_weight_file", o.cone_weight_file},
+        {"distortion_weight_file", o.distortion_weight_file},
+        {"no_cone_mask_file", o.no_cone_file},
+        {"free_cones_file", o.free_cones_file},
+        {"one_based_output", I(o.one_based)},
+        {"energy_normalisation", std::string("unit total area")},
+    };
+    std::string free;
+    for (int v : o.free_cones) {
+        if (!free.empty()) free += ',';
+        free += std::to_string(v);
+    }
+    p.push_back({"free_cones", free});
+    return p;
+}
+
+std::string now_iso8601() {
+    const std::time_t t = std::time(nullptr);
+    char buf[32];
+    std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+    return buf;
+}
+
+}  // namespace
+
 std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in) {
     const std::string prefix = in.options.output_prefix;
+    const std::filesystem::path h5_final = prefix + ".h5";
+    const auto& r = in.result;
     io::OutputSet out;
-    const auto& fin = in.result.final_configuration();
-    problems::ConeFileHeader header{in.options.input, in.result.variant, in.result.lambda,
-                                    in.result.reoptimized ? "merged cones, angles re-optimised on that support"
-                                                          : "merged cones (one per edge-connected cluster)"};
-    problems::write_cone_file(out.stage(prefix + ".cones.txt"), fin.cones, header, in.options.one_based ? 1 : 0);
+
+    const auto h5 = out.stage(h5_final);
+    problems::ResultsFileContent content{in.original_mesh, in.unit_mesh, in.length_scale, in.topology, in.problem, r,
+                                         parameters_of(in.options, r),
+                                         {kVersion, kGitHash, in.options.command_line, in.options.input,
+                                          problems::file_hash_fnv1a64(in.options.input), now_iso8601()},
+                                         in.total_seconds};
+    problems::write_results_h5(h5, content);
+    problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.original_mesh.num_vertices(),
+                                 in.original_mesh.num_triangles());
+    const auto& opt = r.raw.fields;
+    io::write_msh_with_views(out.stage(prefix + ".msh"), in.original_mesh,
+                             {{"log scale factor", opt.log_scale},
+                              {"cone measure mu", opt.mu},
+                              {"pre-dual phi", opt.phi},
+                              {"final log scale factor", r.final_configuration().fields.log_scale}});
+    problems::ConeFileHeader header{in.options.input, r.variant, r.lambda,
+                                    r.reoptimized ? "merged cones, angles re-optimised on that support"
+                                                  : "merged cones (one per edge-connected cluster)"};
+    problems::write_cone_file(out.stage(prefix + ".cones.txt"), r.final_configuration().cones, header,
+                              in.options.one_based ? 1 : 0);
+    if (in.options.pictures) {
+        // Pictures are rendered from the (staged) results file by the Python tool; if Python,
+        // h5py or matplotlib is missing the run still succeeds, with a warning.
+        const auto mesh_png = out.stage(prefix + ".mesh.png"), conv_png = out.stage(prefix + ".convergence.png");
+        const std::string render = render_tool_path();
+        const std::string cmd = shell_quote(render) + " " + shell_quote(h5.string()) + " --mesh-png " +
+                                shell_quote(mesh_png.string()) + " --convergence-png " + shell_quote(conv_png.string()) +
+                                " > /dev/null";
+        if (render.empty() || std::system(cmd.c_str()) != 0) {
+            std::cerr << "madcones: warning: pictures not rendered (" << (render.empty() ? "madcones-render not found" : cmd)
+                      << "); use --no-pictures to skip them\n";
+            out.unstage(mesh_png);
+            out.unstage(conv_png);
+        }
+    }
     out.commit();
     return out.committed();
 }

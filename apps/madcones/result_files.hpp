@@ -16,6 +16,7 @@ struct ResultFilesInput {
     const fem::Topology& topology;
     const problems::ConeProblem& problem;
     const problems::ConeResult& result;
+    double total_seconds;
 };
 
 std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in);

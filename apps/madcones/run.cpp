@@ -103,7 +103,10 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeResul
         .add("solve_seconds", r.solve.seconds)
         .add("seconds", seconds);
     std::string list = "[";
-    for (size_t k = 0; k < files.size(); ++k) list += (k ? ", " : "") + JsonObject::quote(files[k].string());
+    for (size_t k = 0; k < files.size(); ++k) {
+        if (k) list += ", ";
+        list += JsonObject::quote(files[k].string());
+    }
     j.raw("files", list + "]");
     return j.str();
 }
@@ -137,7 +140,8 @@ int run(const RunOptions& o) {
 
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty()) {
-        ResultFilesInput in{o, original, mesh, scale, top, *problem, result};
+        const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        ResultFilesInput in{o, original, mesh, scale, top, *problem, result, so_far};
         files = write_result_files(in);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

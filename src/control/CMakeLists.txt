@@ -16,6 +16,4 @@ add_library(control
   backend_factory.cpp
 )
 target_include_directories(control PUBLIC ${PROJECT_SOURCE_DIR}/src)
-# PETSc's pkg-config file names no MPI include directory or library; MPI::MPI_C adds them.
-find_package(MPI REQUIRED COMPONENTS C)
 target_link_libraries(control PUBLIC Eigen3::Eigen suitesparse::cholmod PkgConfig::PETSC MPI::MPI_C)

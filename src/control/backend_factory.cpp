@@ -26,7 +26,10 @@ std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name) {
     if (name == "petsc") return std::make_unique<PetscBackend>();
 #endif
     std::string known;
-    for (const auto& n : backend_names()) known += (known.empty() ? "" : ", ") + n;
+    for (const auto& n : backend_names()) {
+        if (!known.empty()) known += ", ";
+        known += n;
+    }
     throw std::invalid_argument("unknown backend '" + name + "' (known: " + known + ")");
 }
 

@@ -74,18 +74,25 @@ void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, doubl
             side = 1;
         }
     }
-    // A plateau of roots: take its midpoint (the ends by bisection).
+    // A plateau of roots: take its midpoint (the ends by bisection). A plateau unbounded on
+    // one side (e.g. positive cones only and zᵀf = 0: every small enough shift leaves μ = 0)
+    // has no midpoint; take its finite end, where the first index is about to activate.
     const double width = std::max(1.0, phi.lpNorm<Eigen::Infinity>());
     const bool flat_left = std::abs(h(c - 1e-9 * width)) <= scale, flat_right = std::abs(h(c + 1e-9 * width)) <= scale;
     if (flat_left || flat_right) {
+        const double reach = 1e6 * width;  // far beyond any bound: the plateau is unbounded there
         double far_lo = c - width, far_hi = c + width;
-        while (h(far_lo) >= -scale && far_lo > c - 1e30) far_lo -= (far_hi - far_lo);
-        while (h(far_hi) <= scale && far_hi < c + 1e30) far_hi += (far_hi - far_lo);
+        while (h(far_lo) >= -scale && far_lo > c - reach) far_lo -= (far_hi - far_lo);
+        while (h(far_hi) <= scale && far_hi < c + reach) far_hi += (far_hi - far_lo);
+        const bool open_left = h(far_lo) >= -scale, open_right = h(far_hi) <= scale;
         const Balance hm{p, phi, gamma, h.target - scale};
         const Balance hp{p, phi, gamma, h.target + scale};
-        const double left = bisect(hm, far_lo, c, true);
-        const double right = bisect(hp, c, far_hi, false);
-        c = 0.5 * (left + right);
+        const double left = open_left ? 0.0 : bisect(hm, far_lo, c, true);
+        const double right = open_right ? 0.0 : bisect(hp, c, far_hi, false);
+        if (open_left && open_right) c = 0.0;  // h ≡ 0: any shift is optimal, keep φ
+        else if (open_left) c = right;
+        else if (open_right) c = left;
+        else c = 0.5 * (left + right);
     }
     phi += c * z;
     const Regularizer& R = *p.regularizer;

@@ -18,6 +18,8 @@ std::vector<double> SolverOptions::geometric_schedule(int steps) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
+// Stage II residual (relative to ‖f‖∞) below which an unchanged active set counts as converged.
+constexpr double kStage2Acceptance = 1e-8;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Iterate {
@@ -116,7 +118,11 @@ public:
             // sets unchanged (the step then solved the system on the right piece exactly).
             // (Small γ amplify round-off in μ = prox(φ/γ) by 1/γ, so only the second test can
             // fire there; it needs the last step to have been a full one.)
-            const bool converged = res <= opt_.tolerance * scale_ || (it > 0 && rec.changes == 0 && last_full_step);
+            // In Stage II there is no such amplification, so a stalled iteration with a large
+            // residual is not accepted as converged there.
+            const bool unchanged = it > 0 && rec.changes == 0 && last_full_step && std::isfinite(res);
+            const bool converged =
+                res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
             previous_ = active;
             if (converged || it >= opt_.max_iterations) {
                 push(rec);
@@ -227,9 +233,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
     auto continue_to = [&](double gamma) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
-        // so μ = prox_{R/γ}(φ/γ) is unchanged and so is the state equation. (Recomputing μ
-        // from the old φ instead would multiply it by γ_old/γ.) Then restore u on the
-        // adjoint equation.
+        // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
+        // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
+        // state residual by (γ − γ_old) K μ; the first Newton step removes it.
         x.phi += (gamma - previous_gamma) * x.mu;
         x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
         previous_gamma = gamma;
@@ -241,6 +247,12 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     }
     if (options.stage2) converged = continue_to(0.0);
     result.converged = converged;
+    // Return a μ inside dom R: round-off can leave an index a few ulps outside its bounds
+    // (at a grounded index μ is set by the state equation).
+    for (int i = 0; i < n; ++i) {
+        const auto [lo, hi] = problem.regularizer->domain(i);
+        x.mu[i] = std::clamp(x.mu[i], lo, hi);
+    }
     result.u = std::move(x.u);
     result.phi = std::move(x.phi);
     result.mu = std::move(x.mu);

@@ -28,7 +28,7 @@ struct SolverOptions {
     bool stage2 = true;            // run the exact Stage II after the schedule
     int max_iterations = 100;      // per stage and γ
     double tolerance = 1e-13;      // on residual ∞-norms, relative to the data scale ‖f‖∞
-    bool line_search = true;       // non-monotone backtracking on the residual merit function
+    bool line_search = true;       // Stage I: Armijo backtracking on the regularised pre-dual Θ_γ
     std::function<void(const IterationRecord&)> monitor;  // called for every iteration
 
     static std::vector<double> geometric_schedule(int steps);

@@ -40,6 +40,12 @@ fs::path OutputSet::stage(const fs::path& final_path) {
     return tmp;
 }
 
+void OutputSet::unstage(const fs::path& temporary) {
+    std::error_code ec;
+    fs::remove(temporary, ec);
+    std::erase_if(entries_, [&](const Entry& e) { return e.temporary == temporary; });
+}
+
 void OutputSet::commit() {
     for (const auto& e : entries_)
         if (!fs::exists(e.temporary)) throw std::runtime_error(e.final_path.string() + ": output was not written");

@@ -21,6 +21,8 @@ public:
 
     // Temporary path to write `final_path` to (same directory and extension).
     std::filesystem::path stage(const std::filesystem::path& final_path);
+    // Drops a staged file (removing its temporary): for optional outputs that failed.
+    void unstage(const std::filesystem::path& temporary);
     void commit();
     const std::vector<std::filesystem::path>& committed() const { return committed_; }
 

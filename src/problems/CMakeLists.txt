@@ -10,6 +10,7 @@ add_library(problems
   cones/variant_factory.cpp
   cones/feature_size.cpp
   cones/cone_file.cpp
+  cones/results_file.cpp
   source_placement.cpp
 )
 target_include_directories(problems PUBLIC ${PROJECT_SOURCE_DIR}/src)

@@ -1,0 +1,25 @@
+#pragma once
+// Locating the madcones-render helper next to the executable and quoting for std::system.
+#include <filesystem>
+#include <string>
+#include <unistd.h>
+
+namespace madcones::app {
+
+inline std::string shell_quote(const std::string& s) {
+    std::string out = "'";
+    for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+}
+
+// madcones-render in the directory of the running executable, or "" if absent.
+inline std::string render_tool_path() {
+    char buf[4096];
+    const ssize_t len = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
+    if (len <= 0) return {};
+    buf[len] = '\0';
+    const auto tool = std::filesystem::path(buf).parent_path() / "madcones-render";
+    return std::filesystem::exists(tool) ? tool.string() : std::string();
+}
+
+}  // namespace madcones::app

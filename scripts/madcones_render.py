@@ -1,0 +1,150 @@
+#!/usr/bin/python3
+"""madcones-render: pictures of a madcones results file (HDF5, layout version 1).
+
+  madcones-render RESULTS.h5 [--output PREFIX] [--field final_log_scale_factor]
+
+writes PREFIX.mesh.png (the mesh coloured by the log scale factor, cones as dots: red for
+positive angle defects, blue for negative, area proportional to |angle|; front and back
+views) and PREFIX.convergence.png (residual and active-set sizes against Newton iteration,
+one band per Moreau–Yosida step). PREFIX defaults to the results file without ".h5".
+Needs Debian's python3-h5py and python3-matplotlib.
+"""
+import argparse
+import os
+import sys
+
+import h5py
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+from matplotlib.collections import PolyCollection  # noqa: E402
+
+
+def view_frame(positions):
+    """Orthonormal camera frame from the principal axes: look along the smallest one."""
+    centred = positions - positions.mean(axis=0)
+    _, _, vt = np.linalg.svd(centred, full_matrices=False)
+    right, up, depth = vt[0], vt[1], vt[2]
+    if np.dot(np.cross(right, up), depth) < 0:
+        depth = -depth
+    return centred, right, up, depth
+
+
+def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
+    right, up, depth = frame
+    if flip:
+        right, depth = -right, -depth
+    x, y, z = centred @ right, centred @ up, centred @ depth
+    # Painter's algorithm with Lambert shading: far triangles first.
+    p = centred[tris]
+    normals = np.cross(p[:, 1] - p[:, 0], p[:, 2] - p[:, 0])
+    normals /= np.linalg.norm(normals, axis=1, keepdims=True) + 1e-300
+    facing = normals @ depth
+    order = np.argsort(z[tris].mean(axis=1))
+    cmap = plt.get_cmap("RdBu_r")
+    colour = cmap(0.5 + 0.5 * np.clip(values[tris].mean(axis=1) / vmax, -1, 1))
+    shade = 0.35 + 0.65 * np.abs(facing)
+    colour[:, :3] *= shade[:, None]
+    polys = np.stack([x[tris], y[tris]], axis=-1)[order]
+    ax.add_collection(PolyCollection(polys, facecolors=colour[order], edgecolors="none", antialiased=False))
+    # Cones on the visible side: vertex normal towards the viewer and near the front surface.
+    if len(cones):
+        vn = np.zeros_like(centred)
+        for k in range(3):
+            np.add.at(vn, tris[:, k], normals)
+        vis = cones[(vn[cones["vertex"]] @ depth) > 0]
+        if len(vis):
+            v = vis["vertex"]
+            size = 400.0 * np.abs(vis["angle"]) / np.pi
+            col = np.where(vis["angle"] > 0, "#d62728", "#1f77b4")
+            ax.scatter(x[v], y[v], s=size, c=col, edgecolors="black", linewidths=0.6, zorder=3)
+    ax.set_aspect("equal")
+    ax.autoscale_view()
+    ax.set_axis_off()
+    ax.set_title(title, fontsize=9)
+
+
+def render_mesh(f, field, path):
+    pos = f["/mesh/positions"][...]
+    tris = f["/mesh/triangles"][...]
+    values = f["/fields/" + field][...]
+    cones = f["/cones/final"][...] if field.startswith("final") else f["/cones/raw"][...]
+    vmax = max(np.percentile(np.abs(values), 98), 1e-12)
+    centred, right, up, depth = view_frame(pos)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.6), dpi=110)
+    for ax, flip, name in zip(axes, (False, True), ("front", "back")):
+        draw_view(ax, centred, tris, values, cones, (right, up, depth), flip, vmax, name)
+    sm = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-vmax, vmax))
+    fig.colorbar(sm, ax=axes, shrink=0.7, label="log scale factor " + field.replace("_", " "))
+    a = f.attrs
+    p = f["/parameters"].attrs
+    fig.suptitle("%s   λ = %g, %s: %d cones, total %.3gπ, energy %.4g" % (
+        os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], len(cones),
+        np.abs(cones["angle"]).sum() / np.pi if len(cones) else 0.0,
+        f["/energies"].attrs["final" if field.startswith("final") else "optimum"]), fontsize=10)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def render_convergence(f, path):
+    h = f["/history"][...]
+    res = np.maximum(np.maximum(h["r_state"], h["r_adjoint"]), h["r_control"])
+    it = np.arange(len(h))
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), dpi=110, sharex=True)
+    a1.semilogy(it, np.maximum(res, 1e-18), "k.-", lw=1, ms=4)
+    a1.set_ylabel("residual ‖F‖∞")
+    a2.plot(it, h["num_positive"], "r.-", lw=1, ms=4, label="|A⁺|")
+    a2.plot(it, h["num_negative"], "b.-", lw=1, ms=4, label="|A⁻|")
+    a2.set_yscale("symlog", linthresh=10)
+    a2.set_ylabel("active-set size")
+    a2.set_xlabel("Newton iteration (all stages)")
+    a2.legend(loc="upper right", fontsize=8)
+    # One shaded band per γ; Stage II last.
+    keys = list(zip(h["stage"], h["gamma"]))
+    start = 0
+    for k in range(1, len(keys) + 1):
+        if k == len(keys) or keys[k] != keys[start]:
+            stage, gamma = keys[start]
+            for ax in (a1, a2):
+                ax.axvspan(start - 0.5, k - 0.5, color=("#eeeeee" if len(set(keys[:start])) % 2 else "#dde8f5"), zorder=0)
+            label = "II" if stage == 2 else "%.0e" % gamma
+            a1.text((start + k - 1) / 2, 1.02, label, transform=a1.get_xaxis_transform(), ha="center", fontsize=7)
+            start = k
+    fig.suptitle("Moreau–Yosida continuation (γ above each band) and exact Stage II", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(prog="madcones-render", description=__doc__.split("\n\n")[0])
+    ap.add_argument("results", help="madcones results file (.h5)")
+    ap.add_argument("--output", help="output prefix (default: results file without .h5)")
+    ap.add_argument("--field", default="final_log_scale_factor",
+                    help="per-vertex field of /fields to colour by (default: final_log_scale_factor)")
+    ap.add_argument("--mesh-png", help="path of the mesh picture (default: PREFIX.mesh.png)")
+    ap.add_argument("--convergence-png", help="path of the convergence plot (default: PREFIX.convergence.png)")
+    a = ap.parse_args(argv)
+    prefix = a.output or (a.results[:-3] if a.results.endswith(".h5") else a.results)
+    mesh_png = a.mesh_png or prefix + ".mesh.png"
+    conv_png = a.convergence_png or prefix + ".convergence.png"
+    try:
+        with h5py.File(a.results, "r") as f:
+            if f.attrs.get("format") != "madcones-results":
+                raise ValueError("not a madcones results file")
+            if "/fields/" + a.field not in f:
+                raise ValueError("no field /fields/" + a.field)
+            render_mesh(f, a.field, mesh_png)
+            render_convergence(f, conv_png)
+    except (OSError, ValueError, KeyError) as e:
+        print("madcones-render: error: %s: %s" % (a.results, e), file=sys.stderr)
+        return 1
+    print(mesh_png)
+    print(conv_png)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))

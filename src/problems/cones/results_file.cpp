@@ -1,0 +1,192 @@
+#include "problems/cones/results_file.hpp"
+
+#include <cstdio>
+#include <fstream>
+#include <numbers>
+
+#include "io/hdf5_file.hpp"
+#include "io/xdmf_writer.hpp"
+
+namespace madcones::problems {
+
+namespace {
+
+// Per-vertex fields that go into /fields and, all of them, into the XDMF file.
+struct NamedField {
+    const char* name;
+    const char* description;
+};
+constexpr NamedField kFields[] = {
+    {"log_scale_factor", "usual log conformal scale factor ũ = −u of the convex optimum (metric e^{2ũ} g)"},
+    {"u_paper", "the paper's u (= −log scale factor) of the convex optimum"},
+    {"mu", "cone measure of the convex optimum: angle defect φ of the flattening at cones (radians), else 0"},
+    {"phi", "pre-dual variable of the convex optimum (0 where not an unknown)"},
+    {"boundary_curvature", "geodesic curvature of the flattened boundary, convex optimum (0 inside)"},
+    {"angle_defect", "input curvature: Ω (interior), k (boundary) on the mesh"},
+    {"final_log_scale_factor", "log scale factor of the final cone configuration (re-optimised or merged)"},
+    {"final_mu", "cone angles of the final configuration per vertex"},
+};
+
+void write_cone_table(io::Hdf5File& f, const std::string& path, const std::vector<Cone>& cones, const char* what) {
+    std::vector<int> v;
+    std::vector<double> a;
+    for (const auto& c : cones) {
+        v.push_back(c.vertex);
+        a.push_back(c.angle);
+    }
+    f.write_table(path, {{"vertex", v}, {"angle", a}});
+    f.set_attribute(path, "description", what);
+    f.set_attribute(path, "count", static_cast<std::int64_t>(cones.size()));
+    f.set_attribute(path, "total_angle_over_pi", total_angle(cones) / std::numbers::pi);
+}
+
+void write_history(io::Hdf5File& f, const std::vector<control::IterationRecord>& h) {
+    std::vector<int> stage, it, pos, neg, changes;
+    std::vector<double> gamma, rs, ra, rc, step, alpha, solve, elapsed;
+    for (const auto& r : h) {
+        stage.push_back(r.stage);
+        gamma.push_back(r.gamma);
+        it.push_back(r.iteration);
+        rs.push_back(r.r_state);
+        ra.push_back(r.r_adjoint);
+        rc.push_back(r.r_control);
+        pos.push_back(r.num_positive);
+        neg.push_back(r.num_negative);
+        changes.push_back(r.changes);
+        step.push_back(r.step_norm);
+        alpha.push_back(r.step_length);
+        solve.push_back(r.solve_seconds);
+        elapsed.push_back(r.elapsed);
+    }
+    f.write_table("/history", {{"stage", stage},
+                               {"gamma", gamma},
+                               {"iteration", it},
+                               {"r_state", rs},
+                               {"r_adjoint", ra},
+                               {"r_control", rc},
+                               {"num_positive", pos},
+                               {"num_negative", neg},
+                               {"changes", changes},
+                               {"step_norm", step},
+                               {"step_length", alpha},
+                               {"solve_seconds", solve},
+                               {"elapsed_seconds", elapsed}});
+    f.set_attribute("/history", "description",
+                    "one row per Newton iteration: stage 1 = Moreau–Yosida (gamma), 2 = exact; residual ∞-norms by "
+                    "block; active-set sizes |A+|, |A-| and changes; step taken from that iterate");
+}
+
+}  // namespace
+
+void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& c) {
+    const ConeResult& r = c.result;
+    auto f = io::Hdf5File::create(path);
+    for (const char* g : {"/mesh", "/parameters", "/fields", "/cones", "/cones/clusters", "/energies", "/certificate", "/timings"})
+        f.create_group(g);
+    f.set_attribute("/", "format", "madcones-results");
+    f.set_attribute("/", "format_version", static_cast<std::int64_t>(kResultsFormatVersion));
+    f.set_attribute("/", "madcones_version", c.provenance.version);
+    f.set_attribute("/", "git_hash", c.provenance.git_hash);
+    f.set_attribute("/", "command_line", c.provenance.command_line);
+    f.set_attribute("/", "input_path", c.provenance.input_path);
+    f.set_attribute("/", "input_hash_fnv1a64", c.provenance.input_hash);
+    f.set_attribute("/", "created", c.provenance.created);
+    f.set_attribute("/", "sign_convention",
+                    "u_paper = -log_scale_factor; the flattened metric is exp(2*log_scale_factor) g; cone angles are "
+                    "angle defects in radians");
+
+    f.write_dataset("/mesh/positions", c.original_mesh.positions);
+    f.write_dataset("/mesh/triangles", c.original_mesh.triangles);
+    f.write_dataset("/mesh/positions_unit_area", c.unit_mesh.positions);
+    f.set_attribute("/mesh", "vertices", static_cast<std::int64_t>(c.original_mesh.num_vertices()));
+    f.set_attribute("/mesh", "triangles", static_cast<std::int64_t>(c.original_mesh.num_triangles()));
+    f.set_attribute("/mesh", "euler_characteristic", static_cast<std::int64_t>(c.topology.euler_characteristic()));
+    f.set_attribute("/mesh", "genus", static_cast<std::int64_t>(c.topology.genus()));
+    f.set_attribute("/mesh", "boundary_loops", static_cast<std::int64_t>(c.topology.boundary_loops().size()));
+    f.set_attribute("/mesh", "length_scale_to_unit_area", c.length_scale);
+    f.set_attribute("/mesh", "index_base", static_cast<std::int64_t>(0));
+
+    for (const auto& p : c.parameters)
+        std::visit([&](const auto& v) { f.set_attribute("/parameters", p.name, v); }, p.value);
+
+    const ConeFields& opt = r.raw.fields;
+    const ConeFields& fin = r.final_configuration().fields;
+    const fem::Vector curvature = c.problem.geometry().angle_defect() + c.problem.geometry().geodesic_curvature();
+    const fem::Vector* values[] = {&opt.log_scale, &opt.u, &opt.mu, &opt.phi, &opt.boundary_curvature,
+                                   &curvature, &fin.log_scale, &fin.mu};
+    for (size_t k = 0; k < std::size(kFields); ++k) {
+        const std::string p = std::string("/fields/") + kFields[k].name;
+        f.write_dataset(p, *values[k]);
+        f.set_attribute(p, "description", kFields[k].description);
+    }
+
+    write_cone_table(f, "/cones/raw", r.raw.cones, "cones of the convex optimum (|mu| > cone_tolerance)");
+    write_cone_table(f, "/cones/merged", r.merged.cones, "one cone per edge-connected cluster, at its Fréchet mean");
+    write_cone_table(f, "/cones/final", r.final_configuration().cones,
+                     r.reoptimized ? "merged cones with angles re-optimised on that support" : "merged cones");
+    std::vector<int> members, offsets{0};
+    for (const auto& cl : r.clusters) {
+        members.insert(members.end(), cl.members.begin(), cl.members.end());
+        offsets.push_back(static_cast<int>(members.size()));
+    }
+    f.write_dataset("/cones/clusters/members", members);
+    f.write_dataset("/cones/clusters/offsets", offsets);
+    f.set_attribute("/cones/clusters", "description",
+                    "cluster k holds members[offsets[k]:offsets[k+1]] (raw cone vertices); merged cone k is its cone");
+    f.set_attribute("/cones", "reoptimized", static_cast<std::int64_t>(r.reoptimized.has_value()));
+    f.set_attribute("/cones", "reoptimization_note", r.reoptimization_note);
+
+    f.set_attribute("/energies", "objective", r.objective());
+    f.set_attribute("/energies", "optimum", r.raw.energy);
+    f.set_attribute("/energies", "merged", r.merged.energy);
+    f.set_attribute("/energies", "final", r.final_configuration().energy);
+    f.set_attribute("/energies", "description", "½ uᵀ M_E u on the unit-area mesh for each configuration");
+
+    const auto& cert = r.solve.certificate;
+    const std::pair<const char*, double> certificate[] = {
+        {"primal", cert.primal},
+        {"dual", cert.dual},
+        {"duality_gap", cert.gap},
+        {"duality_gap_naive", cert.gap_naive},
+        {"relative_duality_gap", cert.relative_gap()},
+        {"fenchel_young", cert.fenchel_young},
+        {"state_residual", cert.state_residual},
+        {"adjoint_residual", cert.adjoint_residual},
+        {"control_residual", cert.control_residual},
+        {"kkt_residual", cert.kkt_residual()},
+    };
+    for (const auto& [name, v] : certificate) f.set_attribute("/certificate", name, v);
+    f.set_attribute("/certificate", "converged", static_cast<std::int64_t>(r.solve.converged));
+
+    write_history(f, r.solve.history);
+    f.set_attribute("/timings", "total_seconds", c.total_seconds);
+    f.set_attribute("/timings", "solve_seconds", r.solve.seconds);
+    f.set_attribute("/timings", "linear_solver_seconds", r.solve.solve_seconds);
+    f.set_attribute("/timings", "linear_solves", static_cast<std::int64_t>(r.solve.linear_solves));
+    f.set_attribute("/timings", "reoptimization_linear_solves", static_cast<std::int64_t>(r.reoptimization_linear_solves));
+    f.set_attribute("/timings", "backend", r.solve.backend);
+    f.close();
+}
+
+void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int n, int m) {
+    std::vector<io::XdmfField> fields;
+    for (const auto& nf : kFields) fields.push_back({nf.name, std::string("/fields/") + nf.name});
+    io::write_xdmf(path, h5_name, io::XdmfMesh{"/mesh/positions", "/mesh/triangles", n, m}, fields);
+}
+
+std::string file_hash_fnv1a64(const std::filesystem::path& path) {
+    std::ifstream in(path, std::ios::binary);
+    std::uint64_t h = 1469598103934665603ull;
+    char buf[1 << 16];
+    while (in.read(buf, sizeof buf) || in.gcount() > 0) {
+        for (std::streamsize i = 0; i < in.gcount(); ++i) {
+            h ^= static_cast<unsigned char>(buf[i]);
+            h *= 1099511628211ull;
+        }
+    }
+    char out[17];
+    std::snprintf(out, sizeof out, "%016llx", static_cast<unsigned long long>(h));
+    return out;
+}
+
+}  // namespace madcones::problems

@@ -1,0 +1,47 @@
+#pragma once
+// The HDF5 results file of a cone run (layout version 1, documented in doc/results-file.md)
+// and the XDMF file beside it that lets ParaView open the mesh and fields directly.
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "problems/cones/cone_solver.hpp"
+
+namespace madcones::problems {
+
+inline constexpr int kResultsFormatVersion = 1;
+
+using ParameterValue = std::variant<double, std::int64_t, std::string>;
+struct Parameter {
+    std::string name;
+    ParameterValue value;
+};
+
+struct Provenance {
+    std::string version, git_hash, command_line, input_path, input_hash, created;
+};
+
+struct ResultsFileContent {
+    const fem::SurfaceMesh& original_mesh;  // positions as read
+    const fem::SurfaceMesh& unit_mesh;      // the mesh the problem was posed on
+    double length_scale;
+    const fem::Topology& topology;
+    const ConeProblem& problem;
+    const ConeResult& result;
+    std::vector<Parameter> parameters;  // every option of the run, as /parameters attributes
+    Provenance provenance;
+    double total_seconds = 0;
+};
+
+void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& content);
+// `h5_name` is the results file's name as seen from the XDMF file's directory.
+void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int num_vertices,
+                        int num_triangles);
+
+// Hex FNV-1a 64-bit hash of a file's bytes (provenance: "did this run use that file?";
+// not a cryptographic digest).
+std::string file_hash_fnv1a64(const std::filesystem::path& path);
+
+}  // namespace madcones::problems
