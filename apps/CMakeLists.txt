@@ -11,3 +11,6 @@ target_include_directories(madcones PRIVATE ${PROJECT_BINARY_DIR}/generated)
 # The picture renderer (Python, Debian's h5py + matplotlib), beside the executables so the
 # madcones app finds it.
 configure_file(${PROJECT_SOURCE_DIR}/scripts/madcones_render.py ${CMAKE_CURRENT_BINARY_DIR}/madcones-render COPYONLY)
+
+add_executable(madcones-inspect inspect/main.cpp)
+target_link_libraries(madcones-inspect PRIVATE io CLI11::CLI11)

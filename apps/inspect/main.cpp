@@ -1,0 +1,101 @@
+// madcones-inspect: summary and Newton history of a madcones results file (.h5).
+#include <CLI/CLI.hpp>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <numbers>
+
+#include "io/hdf5_file.hpp"
+
+using namespace madcones;
+
+namespace {
+
+// Attribute as text whatever its stored type (string, integer or float).
+std::string attr_text(const io::Hdf5File& f, const std::string& obj, const std::string& name) {
+    try {
+        return f.read_string_attribute(obj, name);
+    } catch (const std::exception&) {
+    }
+    try {
+        return std::to_string(f.read_int_attribute(obj, name));
+    } catch (const std::exception&) {
+    }
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "%.10g", f.read_double_attribute(obj, name));
+    return buf;
+}
+
+void print_attributes(const io::Hdf5File& f, const std::string& obj, const char* title) {
+    std::printf("%s\n", title);
+    for (const auto& name : f.attribute_names(obj)) std::printf("  %-28s %s\n", name.c_str(), attr_text(f, obj, name).c_str());
+}
+
+void print_cones(const io::Hdf5File& f, const std::string& table, size_t limit) {
+    const auto v = f.read_table_column_int(table, "vertex");
+    const auto a = f.read_table_column(table, "angle");
+    double total = 0;
+    for (double x : a) total += std::abs(x);
+    std::printf("%s: %zu cones, total angle %.6gπ\n", table.c_str(), v.size(), total / std::numbers::pi);
+    for (size_t k = 0; k < v.size() && k < limit; ++k) std::printf("  %8d  %+.10f\n", v[k], a[k]);
+    if (v.size() > limit) std::printf("  … %zu more\n", v.size() - limit);
+}
+
+void print_history(const io::Hdf5File& f) {
+    const auto stage = f.read_table_column_int("/history", "stage");
+    const auto gamma = f.read_table_column("/history", "gamma");
+    const auto it = f.read_table_column_int("/history", "iteration");
+    const auto rs = f.read_table_column("/history", "r_state");
+    const auto ra = f.read_table_column("/history", "r_adjoint");
+    const auto rc = f.read_table_column("/history", "r_control");
+    const auto pos = f.read_table_column_int("/history", "num_positive");
+    const auto neg = f.read_table_column_int("/history", "num_negative");
+    const auto ch = f.read_table_column_int("/history", "changes");
+    const auto step = f.read_table_column("/history", "step_norm");
+    const auto alpha = f.read_table_column("/history", "step_length");
+    const auto solve = f.read_table_column("/history", "solve_seconds");
+    std::printf("history (%zu Newton iterations)\n", stage.size());
+    std::printf("  %-5s %-8s %4s %10s %10s %10s %7s %7s %7s %10s %6s %8s\n", "stage", "gamma", "it", "r_state", "r_adjoint",
+                "r_control", "|A+|", "|A-|", "changes", "|step|", "alpha", "solve s");
+    for (size_t k = 0; k < stage.size(); ++k)
+        std::printf("  %-5s %-8.1e %4d %10.3e %10.3e %10.3e %7d %7d %7d %10.3e %6.3f %8.4f\n", stage[k] == 1 ? "I" : "II",
+                    gamma[k], it[k], rs[k], ra[k], rc[k], pos[k], neg[k], ch[k], step[k], alpha[k], solve[k]);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    std::string path;
+    bool no_history = false;
+    size_t cone_limit = 20;
+    CLI::App cli{"madcones-inspect: summary and Newton history of a madcones results file", "madcones-inspect"};
+    cli.footer("Example:\n  madcones cow.off --output out/cow && madcones-inspect out/cow.h5");
+    cli.add_option("results", path, "results file written by madcones --output PREFIX (PREFIX.h5)")->required();
+    cli.add_flag("--no-history", no_history, "omit the per-iteration history table");
+    cli.add_option("--cones", cone_limit, "list at most this many cones per set")->capture_default_str();
+    try {
+        cli.parse(argc, argv);
+    } catch (const CLI::ParseError& e) {
+        if (e.get_exit_code() == 0) return cli.exit(e);
+        std::cerr << "madcones-inspect: error: " << e.what() << "\n";
+        return 2;
+    }
+    try {
+        const auto f = io::Hdf5File::open_read(path);
+        if (!f.has_attribute("/", "format") || f.read_string_attribute("/", "format") != "madcones-results")
+            throw std::runtime_error(path + ": not a madcones results file");
+        std::printf("%s: madcones results, format version %s\n", path.c_str(), attr_text(f, "/", "format_version").c_str());
+        print_attributes(f, "/", "provenance");
+        print_attributes(f, "/mesh", "mesh");
+        print_attributes(f, "/parameters", "parameters");
+        print_attributes(f, "/certificate", "certificate");
+        print_attributes(f, "/energies", "energies");
+        print_attributes(f, "/timings", "timings");
+        for (const char* t : {"/cones/raw", "/cones/merged", "/cones/final"}) print_cones(f, t, cone_limit);
+        if (!no_history) print_history(f);
+    } catch (const std::exception& e) {
+        std::cerr << "madcones-inspect: error: " << e.what() << "\n";
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,155 @@
+// The madcones command line as users meet it: outputs, JSON, and refusal of bad options
+// with one clear line, a non-zero exit and no files left behind.
+#include <array>
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sys/wait.h>
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Run {
+    int status;
+    std::string out, err;
+};
+
+Run run(const std::string& args) {
+    const fs::path dir = fs::temp_directory_path();
+    const fs::path out = dir / "madcones_cli_out.txt", err = dir / "madcones_cli_err.txt";
+    const std::string cmd = std::string(MADCONES_APP) + " " + args + " > " + out.string() + " 2> " + err.string();
+    const int raw = std::system(cmd.c_str());
+    auto slurp = [](const fs::path& p) {
+        std::ifstream in(p);
+        return std::string((std::istreambuf_iterator<char>(in)), {});
+    };
+    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+}
+
+std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+bool empty_dir(const fs::path& d) { return fs::is_empty(d); }
+
+void expect_refusal(const std::string& args, const std::string& message, const fs::path& dir) {
+    INFO("madcones " << args);
+    const Run r = run(args);
+    INFO(r.err);
+    CHECK(r.status != 0);
+    // Exactly one error line, the last one (announced repairs may precede it as warnings).
+    const auto start = r.err.rfind('\n', r.err.size() - 2);
+    const std::string last = r.err.substr(start == std::string::npos ? 0 : start + 1);
+    CHECK(last.rfind("madcones: error: ", 0) == 0);
+    CHECK(last.find(message) != std::string::npos);
+    size_t errors = 0;
+    for (size_t p = r.err.find("madcones: error:"); p != std::string::npos; p = r.err.find("madcones: error:", p + 1)) ++errors;
+    CHECK(errors == 1);
+    CHECK(std::count(r.err.begin(), r.err.end(), '\n') <= 2);
+    CHECK(empty_dir(dir));
+}
+
+}  // namespace
+
+TEST_CASE("main job writes every result file and a JSON summary", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_ok");
+    const std::string prefix = (dir / "lion").string();
+    const Run r = run(mesh("lion-head.off") + " --output " + prefix + " --json -q");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt", ".mesh.png", ".convergence.png"})
+        CHECK(fs::exists(prefix + ext));
+    // No temporaries left beside the results.
+    int files = 0;
+    for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
+    CHECK(files == 6);
+    // Last line of stdout is one JSON object with the documented keys.
+    const auto last = r.out.substr(r.out.rfind('{'));
+    for (const char* key : {"vertices", "faces", "variant", "lambda", "objective", "energy", "total_angle_over_pi", "cones",
+                            "duality_gap", "kkt_residual", "linear_solves", "seconds", "cones_final", "energy_final",
+                            "total_angle_final_over_pi"})
+        CHECK(last.find(std::string("\"") + key + "\":") != std::string::npos);
+    CHECK(last.find("\"variant\": \"dirichlet\"") != std::string::npos);
+    // h5py reads every documented dataset; the XDMF names existing datasets with the right shapes.
+    const std::string check = "/usr/bin/python3 " MADCONES_TESTS_DIR "/check_results.py " + prefix + ".h5 " + prefix + ".xdmf";
+    CHECK(std::system(check.c_str()) == 0);
+    // The inspector reads it back.
+    const std::string inspect = std::string(MADCONES_INSPECT) + " " + prefix + ".h5 > /dev/null";
+    CHECK(std::system(inspect.c_str()) == 0);
+    // Cone file: base stated, one "vertex angle" per line.
+    std::ifstream cones(prefix + ".cones.txt");
+    std::string text((std::istreambuf_iterator<char>(cones)), {});
+    CHECK(text.find("# index base 0") != std::string::npos);
+    CHECK(text.find("lion-head.off") != std::string::npos);
+}
+
+TEST_CASE("--one-based shifts the cone file's indices by one", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_base");
+    for (const char* base : {"0", "1"}) {
+        const std::string prefix = (dir / (std::string("cow") + base)).string();
+        const Run r = run(mesh("cow.off") + " -q --no-pictures --output " + prefix + (base[0] == '1' ? " --one-based" : ""));
+        REQUIRE(r.status == 0);
+    }
+    auto first_cone = [](const std::string& path) {
+        std::ifstream in(path);
+        std::string line;
+        while (std::getline(in, line))
+            if (!line.empty() && line[0] != '#') return std::stoi(line);
+        return -1;
+    };
+    CHECK(first_cone((dir / "cow1.cones.txt").string()) == first_cone((dir / "cow0.cones.txt").string()) + 1);
+}
+
+TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_bad");
+    const std::string out = " --output " + (dir / "r").string();
+    const std::string cow = mesh("cow.off");
+    expect_refusal(cow + " --lambda 0" + out, "--lambda", dir);
+    expect_refusal(cow + " --lambda -1" + out, "--lambda", dir);
+    expect_refusal(cow + " --lambda nan" + out, "--lambda", dir);
+    expect_refusal(cow + " --lambda inf" + out, "--lambda", dir);
+    expect_refusal(cow + " --variant spherical" + out, "--variant", dir);
+    expect_refusal(cow + " --backend magma" + out, "--backend", dir);
+    expect_refusal(cow + " --steps -2" + out, "--steps", dir);
+    expect_refusal(cow + " --angle-bounds 0.5,1" + out, "--angle-bounds", dir);
+    expect_refusal(cow + " --variant dirichlet" + out, "needs a mesh with boundary", dir);
+    expect_refusal(mesh("lion-head.off") + " --variant closed" + out, "without boundary", dir);
+    expect_refusal(cow + " --free-cones 99999" + out, "out of range", dir);
+    expect_refusal(cow + " --positive-cones --free-cones 1 --angle-bounds -1,1" + out, "", dir);
+    // Weight and mask files: unreadable, wrong length, not numbers, not 0/1.
+    const fs::path weights = fs::temp_directory_path() / "madcones_cli_weights.txt";
+    { std::ofstream(weights) << "1 2 3\n"; }
+    expect_refusal(cow + " --cone-weight " + weights.string() + out, "has 3 values but the mesh has 2904 vertices", dir);
+    expect_refusal(cow + " --cone-weight /nonexistent/w.txt" + out, "cannot open", dir);
+    { std::ofstream(weights) << std::string(2904 * 2, ' ') << "x\n"; }
+    expect_refusal(cow + " --distortion-weight " + weights.string() + out, "has 1 values", dir);
+    {
+        std::ofstream w(weights);
+        for (int i = 0; i < 2904; ++i) w << (i == 7 ? "2" : "0") << "\n";
+    }
+    expect_refusal(cow + " --no-cone-mask " + weights.string() + out, "is not 0 or 1", dir);
+    // Mesh problems name the file.
+    expect_refusal("/nonexistent/mesh.off" + out, "/nonexistent/mesh.off", dir);
+    expect_refusal(mesh("knot2.off") + out, "connected components", dir);
+    // Unwritable output directory: refused before any work.
+    const Run r = run(cow + " --output /nonexistent-dir/r");
+    CHECK(r.status != 0);
+    CHECK(r.err.find("output directory does not exist") != std::string::npos);
+    // Infeasible constraints are explained.
+    expect_refusal(mesh("elephant.off") + " --positive-cones" + out, "infeasible: Gauss–Bonnet", dir);
+    fs::remove(weights);
+}
+
+TEST_CASE("--help lists the options and examples", "[app]") {
+    const Run r = run("--help");
+    CHECK(r.status == 0);
+    for (const char* s : {"--lambda", "--variant", "--steps", "--backend", "--output", "--json", "--quiet", "Examples"})
+        CHECK(r.out.find(s) != std::string::npos);
+}
