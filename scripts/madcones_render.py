@@ -57,7 +57,7 @@ def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
         vis = cones[(vn[cones["vertex"]] @ depth) > 0]
         if len(vis):
             v = vis["vertex"]
-            size = 400.0 * np.abs(vis["angle"]) / np.pi
+            size = 250.0 * np.abs(vis["angle"]) / np.pi
             col = np.where(vis["angle"] > 0, "#d62728", "#1f77b4")
             ax.scatter(x[v], y[v], s=size, c=col, edgecolors="black", linewidths=0.6, zorder=3)
     ax.set_aspect("equal")
@@ -66,33 +66,33 @@ def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
     ax.set_title(title, fontsize=9)
 
 
-def render_mesh(f, field, path):
+def render_mesh(f, field, path, dpi=110):
     pos = f["/mesh/positions"][...]
     tris = f["/mesh/triangles"][...]
     values = f["/fields/" + field][...]
     cones = f["/cones/final"][...] if field.startswith("final") else f["/cones/raw"][...]
     vmax = max(np.percentile(np.abs(values), 98), 1e-12)
     centred, right, up, depth = view_frame(pos)
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.6), dpi=110)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4.6), dpi=dpi)
     for ax, flip, name in zip(axes, (False, True), ("front", "back")):
         draw_view(ax, centred, tris, values, cones, (right, up, depth), flip, vmax, name)
     sm = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-vmax, vmax))
-    fig.colorbar(sm, ax=axes, shrink=0.7, label="log scale factor " + field.replace("_", " "))
+    fig.colorbar(sm, ax=axes, shrink=0.7, label=field.replace("_", " "))
     a = f.attrs
     p = f["/parameters"].attrs
     fig.suptitle("%s   λ = %g, %s: %d cones, total %.3gπ, energy %.4g" % (
         os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], len(cones),
         np.abs(cones["angle"]).sum() / np.pi if len(cones) else 0.0,
         f["/energies"].attrs["final" if field.startswith("final") else "optimum"]), fontsize=10)
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
-def render_convergence(f, path):
+def render_convergence(f, path, dpi=110):
     h = f["/history"][...]
     res = np.maximum(np.maximum(h["r_state"], h["r_adjoint"]), h["r_control"])
     it = np.arange(len(h))
-    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), dpi=110, sharex=True)
+    fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), dpi=dpi, sharex=True)
     a1.semilogy(it, np.maximum(res, 1e-18), "k.-", lw=1, ms=4)
     a1.set_ylabel("residual ‖F‖∞")
     a2.plot(it, h["num_positive"], "r.-", lw=1, ms=4, label="|A⁺|")
@@ -114,7 +114,7 @@ def render_convergence(f, path):
             start = k
     fig.suptitle("Moreau–Yosida continuation (γ above each band) and exact Stage II", fontsize=10)
     fig.tight_layout()
-    fig.savefig(path)
+    fig.savefig(path, bbox_inches="tight")
     plt.close(fig)
 
 
@@ -124,6 +124,7 @@ def main(argv):
     ap.add_argument("--output", help="output prefix (default: results file without .h5)")
     ap.add_argument("--field", default="final_log_scale_factor",
                     help="per-vertex field of /fields to colour by (default: final_log_scale_factor)")
+    ap.add_argument("--dpi", type=int, default=110, help="resolution (default 110; 9×4.6 inch figures)")
     ap.add_argument("--mesh-png", help="path of the mesh picture (default: PREFIX.mesh.png)")
     ap.add_argument("--convergence-png", help="path of the convergence plot (default: PREFIX.convergence.png)")
     a = ap.parse_args(argv)
@@ -136,8 +137,8 @@ def main(argv):
                 raise ValueError("not a madcones results file")
             if "/fields/" + a.field not in f:
                 raise ValueError("no field /fields/" + a.field)
-            render_mesh(f, a.field, mesh_png)
-            render_convergence(f, conv_png)
+            render_mesh(f, a.field, mesh_png, a.dpi)
+            render_convergence(f, conv_png, a.dpi)
     except (OSError, ValueError, KeyError) as e:
         print("madcones-render: error: %s: %s" % (a.results, e), file=sys.stderr)
         return 1

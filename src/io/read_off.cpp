@@ -2,7 +2,6 @@
 
 #include <fstream>
 #include <limits>
-#include <regex>
 
 #include "io/mesh_error.hpp"
 #include "io/text_lines.hpp"
@@ -15,15 +14,25 @@ namespace {
 // trailing numbers to each vertex line (ignored here); 4 and n change the coordinate
 // count, which a surface mesh reader has no use for.
 void check_keyword(const std::filesystem::path& path, std::string_view keyword, const TextLines& lines) {
-    static const std::regex off_keyword("(ST)?C?N?(4)?(n)?OFF");
-    std::match_results<std::string_view::const_iterator> m;
-    if (!std::regex_match(keyword.begin(), keyword.end(), m, off_keyword)) {
+    // Strip the optional prefixes in their fixed order; what remains must be "OFF".
+    std::string_view rest = keyword;
+    auto take = [&rest](std::string_view prefix) {
+        if (rest.substr(0, prefix.size()) != prefix) return false;
+        rest.remove_prefix(prefix.size());
+        return true;
+    };
+    take("ST");
+    take("C");
+    take("N");
+    const bool four = take("4");
+    const bool n_dim = take("n");
+    if (rest != "OFF") {
         if (lines.saw_binary())
             throw MeshInputError(path, "not an OFF file (binary data where the 'OFF' header keyword should be)");
         throw MeshInputError(path, lines.where() + ": not an OFF file (first keyword is '" + std::string(keyword.substr(0, 40)) +
                                        "', expected 'OFF')");
     }
-    if (m[2].matched || m[3].matched)
+    if (four || n_dim)
         throw MeshInputError(path, "unsupported OFF variant '" + std::string(keyword) + "' (only 3D coordinates are supported)");
 }
 
