@@ -10,7 +10,8 @@ void ControlProblem::check() const {
     if (W.size() != n) throw std::invalid_argument("control problem: W has the wrong length");
     if (!(W.array() > 0.0).all()) throw std::invalid_argument("control problem: W must be positive");
     if (y_target.size() && y_target.size() != n) throw std::invalid_argument("control problem: y_d has the wrong length");
-    if (!regularizer || regularizer->size() != n)
+    if (has_control_operator() && B.rows() != n) throw std::invalid_argument("control problem: B must have n rows");
+    if (!regularizer || regularizer->size() != num_controls())
         throw std::invalid_argument("control problem: regularizer missing or of the wrong size");
     if (!f.allFinite() || !W.allFinite()) throw std::invalid_argument("control problem: non-finite data");
     if (kernel) {
@@ -29,11 +30,14 @@ void ControlProblem::check() const {
 }
 
 std::pair<double, double> ControlProblem::kernel_balance_range() const {
+    // zᵀBμ = Σ_j (Bᵀz)_j μ_j; every (Bᵀz)_j ≥ 0 for the operators used here (z > 0, B ≥ 0).
+    const Vector Btz = apply_Bt(*kernel);
     double lo = 0.0, hi = 0.0;
-    for (int i = 0; i < size(); ++i) {
-        const auto [a, b] = regularizer->domain(i);
-        lo += (*kernel)[i] * a;
-        hi += (*kernel)[i] * b;
+    for (int j = 0; j < num_controls(); ++j) {
+        const auto [a, b] = regularizer->domain(j);
+        if (Btz[j] == 0.0) continue;
+        lo += Btz[j] * a;
+        hi += Btz[j] * b;
     }
     return {lo, hi};
 }

@@ -16,8 +16,8 @@
 // their own per-index regularizer terms (zero cost = optimised freely).
 //
 // With lumped W the pre-dual (NOTES §2) is the bound-constrained QP
-//     max_φ  gᵀφ − ½ φᵀ K φ − R*(φ),   K = A W⁻¹ Aᵀ,  g = f − A y_d,
-// with u = y_d + W⁻¹ Aᵀ φ and μ = g − K φ.
+//     max_φ  gᵀφ − ½ φᵀ K φ − R*(Bᵀφ),   K = A W⁻¹ Aᵀ,  g = f − A y_d,
+// with u = y_d + W⁻¹ Aᵀ φ and (B = I) μ = g − K φ. The control sees φ through ψ = Bᵀφ.
 #include <memory>
 #include <optional>
 
@@ -28,6 +28,11 @@ namespace madcones::control {
 
 struct ControlProblem {
     SparseMatrix A;
+    // Control operator: the state equation is A u = f − B μ with μ ∈ ℝᵐ. Empty means the
+    // identity (nodal Dirac measures, m = n), which is what the reduced backends require;
+    // a general B (e.g. a function-valued control through a mass matrix, the naive L¹
+    // discretisation of Fig. 8) needs the unreduced backend.
+    SparseMatrix B;
     Vector W;         // diagonal, > 0
     Vector f;
     Vector y_target;  // y_d; empty means zero
@@ -35,6 +40,10 @@ struct ControlProblem {
     std::shared_ptr<const Regularizer> regularizer;
 
     int size() const { return static_cast<int>(f.size()); }
+    bool has_control_operator() const { return B.size() != 0; }
+    int num_controls() const { return has_control_operator() ? static_cast<int>(B.cols()) : size(); }
+    Vector apply_B(const Vector& mu) const { return has_control_operator() ? Vector(B * mu) : mu; }
+    Vector apply_Bt(const Vector& phi) const { return has_control_operator() ? Vector(B.transpose() * phi) : phi; }
     Vector target() const { return y_target.size() ? y_target : Vector::Zero(size()); }
     // Throws std::invalid_argument describing the first inconsistency found, including an
     // infeasible kernel balance (the controls' bounds cannot make zᵀμ = zᵀf).

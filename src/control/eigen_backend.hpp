@@ -21,7 +21,8 @@ private:
     SparseMatrix assemble(const NewtonSystem& system) const;
     const ControlProblem* problem_ = nullptr;
     Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
-    int analysed_size_ = 0;  // 2n or 3n: the form whose ordering lu_ holds
+    int analysed_size_ = 0;          // 2n or 2n + m: the form whose ordering lu_ holds
+    Eigen::Index analysed_nonzeros_ = -1;
 };
 
 }  // namespace madcones::control

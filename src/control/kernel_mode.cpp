@@ -6,16 +6,18 @@
 namespace madcones::control {
 
 namespace {
-// h(c) = zᵀμ(φ + c z) − zᵀf: non-decreasing and piecewise linear in c.
+// h(c) = zᵀBμ(φ + c z) − zᵀf with μ_j = prox((Bᵀφ)_j + c (Bᵀz)_j): non-decreasing and
+// piecewise linear in c (ψ = Bᵀφ and w = Bᵀz are precomputed; B = I gives ψ = φ, w = z).
 struct Balance {
     const ControlProblem& p;
-    const Vector& phi;
+    const Vector& psi;
+    const Vector& w;
     double gamma, target;
     double operator()(double c) const {
         const Regularizer& R = *p.regularizer;
-        const Vector& z = *p.kernel;
         double s = 0.0;
-        for (int i = 0; i < p.size(); ++i) s += z[i] * R.prox(i, (phi[i] + c * z[i]) / gamma, 1.0 / gamma).value;
+        for (int j = 0; j < p.num_controls(); ++j)
+            if (w[j] != 0.0) s += w[j] * R.prox(j, (psi[j] + c * w[j]) / gamma, 1.0 / gamma).value;
         return s - target;
     }
 };
@@ -34,7 +36,8 @@ double bisect(const Balance& h, double lo, double hi, bool first_nonnegative) {
 
 void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, double gamma) {
     const Vector& z = *p.kernel;
-    const Balance h{p, phi, gamma, z.dot(p.f)};
+    const Vector psi = p.apply_Bt(phi), w = p.apply_Bt(z);
+    const Balance h{p, psi, w, gamma, z.dot(p.f)};
     const double scale = std::max(std::abs(h.target), 1.0) * 1e-14;
     // Bracket a root by doubling outwards.
     double lo = 0.0, hi = 0.0, h0 = h(0.0);
@@ -85,8 +88,8 @@ void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, doubl
         while (h(far_lo) >= -scale && far_lo > c - reach) far_lo -= (far_hi - far_lo);
         while (h(far_hi) <= scale && far_hi < c + reach) far_hi += (far_hi - far_lo);
         const bool open_left = h(far_lo) >= -scale, open_right = h(far_hi) <= scale;
-        const Balance hm{p, phi, gamma, h.target - scale};
-        const Balance hp{p, phi, gamma, h.target + scale};
+        const Balance hm{p, psi, w, gamma, h.target - scale};
+        const Balance hp{p, psi, w, gamma, h.target + scale};
         const double left = open_left ? 0.0 : bisect(hm, far_lo, c, true);
         const double right = open_right ? 0.0 : bisect(hp, c, far_hi, false);
         if (open_left && open_right) c = 0.0;  // h ≡ 0: any shift is optimal, keep φ
@@ -96,7 +99,7 @@ void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, doubl
     }
     phi += c * z;
     const Regularizer& R = *p.regularizer;
-    for (int i = 0; i < p.size(); ++i) mu[i] = R.prox(i, phi[i] / gamma, 1.0 / gamma).value;
+    for (int j = 0; j < p.num_controls(); ++j) mu[j] = R.prox(j, (psi[j] + c * w[j]) / gamma, 1.0 / gamma).value;
 }
 
 }  // namespace madcones::control

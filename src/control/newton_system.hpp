@@ -1,14 +1,15 @@
 #pragma once
 // One linearised optimality system, in the full variables (u, φ, μ), as every backend sees it:
 //
-//      A δu           + δμ     = −r_state        (state equation    A u − f + μ = 0)
-//     −W δu + Aᵀ δφ            = −r_adjoint      (adjoint equation  Aᵀφ − W(u − y_d) = 0)
-//           − b∘δφ    + a∘δμ   = −r_control      (linearised control condition)
+//      A δu            + B δμ   = −r_state        (state equation    A u − f + B μ = 0)
+//     −W δu + Aᵀ δφ             = −r_adjoint      (adjoint equation  Aᵀφ − W(u − y_d) = 0)
+//           − b∘Bᵀδφ   + a∘δμ   = −r_control      (linearised control condition)
 //
-// Stage I (Moreau–Yosida, μ = prox_{R/γ}(φ/γ)):  a = 1, b = slope/γ.
-// Stage II (exact, μ = prox_R(μ + φ)):           a = 1 − slope, b = slope.
-// An index with a = 0 has its δφ fixed (= r_control/b); that is also how the engine grounds
-// the kernel mode of a singular A (a = 0, b = 1, r_control = 0 at one index).
+// (B = I unless the problem has a control operator.) With ψ = Bᵀφ:
+// Stage I (Moreau–Yosida, μ = prox_{R/γ}(ψ/γ)):  a = 1, b = slope/γ.
+// Stage II (exact, μ = prox_R(μ + ψ)):           a = 1 − slope, b = slope.
+// An index with a = 0 has its (Bᵀδφ) fixed (= r_control/b); that is also how the engine
+// grounds the kernel mode of a singular A (a = 0, b = 1, r_control = 0 at one index).
 #include <string>
 
 #include "control/control_problem.hpp"

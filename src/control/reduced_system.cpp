@@ -5,6 +5,8 @@
 namespace madcones::control {
 
 ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) {
+    if (problem.has_control_operator())
+        throw std::invalid_argument("a control operator B ≠ I needs the unreduced backend (--backend eigen)");
     W_inv_ = problem.W.cwiseInverse();
     const SparseMatrix At = problem.A.transpose();
     K_ = (problem.A * W_inv_.asDiagonal() * At).pruned(0.0, 0.0);

@@ -43,19 +43,21 @@ public:
 
     // In Stage I μ is a function of φ; keep it so (the paper's F_γ has no μ unknown).
     void apply_regularized_control(Iterate& x, double gamma) const {
-        for (int i = 0; i < p_.size(); ++i) x.mu[i] = R_.prox(i, x.phi[i] / gamma, 1.0 / gamma).value;
+        const Vector psi = p_.apply_Bt(x.phi);
+        for (int j = 0; j < p_.num_controls(); ++j) x.mu[j] = R_.prox(j, psi[j] / gamma, 1.0 / gamma).value;
     }
 
     Evaluation evaluate(const Iterate& x, double gamma) const {
-        const int n = p_.size();
+        const int m = p_.num_controls();
         Evaluation e;
-        e.r_state = p_.A * x.u - p_.f + x.mu;
+        e.r_state = p_.A * x.u - p_.f + p_.apply_B(x.mu);
         e.r_adjoint = p_.A.transpose() * x.phi - p_.W.cwiseProduct(x.u - target_);
-        e.r_control.resize(n);
-        e.slope.resize(n);
-        e.prox_value.resize(n);
-        for (int i = 0; i < n; ++i) {
-            const ProxValue pv = gamma > 0 ? R_.prox(i, x.phi[i] / gamma, 1.0 / gamma) : R_.prox(i, x.mu[i] + x.phi[i], 1.0);
+        e.r_control.resize(m);
+        e.slope.resize(m);
+        e.prox_value.resize(m);
+        const Vector psi = p_.apply_Bt(x.phi);
+        for (int i = 0; i < m; ++i) {
+            const ProxValue pv = gamma > 0 ? R_.prox(i, psi[i] / gamma, 1.0 / gamma) : R_.prox(i, x.mu[i] + psi[i], 1.0);
             e.prox_value[i] = pv.value;
             e.slope[i] = pv.slope;
             e.r_control[i] = x.mu[i] - pv.value;
@@ -64,7 +66,7 @@ public:
     }
 
     NewtonSystem linearize(const Evaluation& e, double gamma) const {
-        const int n = p_.size();
+        const int n = p_.num_controls();
         NewtonSystem s;
         s.regularized_stage = gamma > 0;
         s.r_state = e.r_state;
@@ -157,9 +159,10 @@ private:
     // direction is a descent direction and Armijo backtracking on Θ_γ globalises Stage I.
     double stage1_objective(const Iterate& x, double gamma) const {
         const Vector v = p_.W.cwiseInverse().cwiseProduct(p_.A.transpose() * x.phi);
+        const Vector psi = p_.apply_Bt(x.phi);
         double conj = 0.0;
-        for (int i = 0; i < p_.size(); ++i)
-            conj += x.phi[i] * x.mu[i] - R_.value(i, x.mu[i]) - 0.5 * gamma * x.mu[i] * x.mu[i];
+        for (int i = 0; i < p_.num_controls(); ++i)
+            conj += psi[i] * x.mu[i] - R_.value(i, x.mu[i]) - 0.5 * gamma * x.mu[i] * x.mu[i];
         return 0.5 * v.dot(p_.W.cwiseProduct(v)) - g_.dot(x.phi) + conj;
     }
 
@@ -182,7 +185,7 @@ private:
             }
         }
         const double theta0 = stage1_objective(x, gamma);
-        const double slope = e.r_state.dot(s.dphi);  // directional derivative of Θ_γ
+        const double slope = e.r_state.dot(s.dphi);  // directional derivative of Θ_γ (∇Θ_γ = r_state)
         double alpha = 1.0;
         for (int k = 0; k < 30; ++k, alpha *= 0.5) {
             Iterate y = trial(x, s, alpha, gamma);
@@ -223,8 +226,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     SolveResult result;
     result.backend = backend.name();
     backend.setup(problem);
-    auto init = [n](const Vector& v) { return v.size() == n ? v : Vector::Zero(n); };
-    Iterate x{init(initial.u), init(initial.phi), init(initial.mu)};
+    const int m = problem.num_controls();
+    auto init = [](const Vector& v, int size) { return v.size() == size ? v : Vector::Zero(size); };
+    Iterate x{init(initial.u, n), init(initial.phi, n), init(initial.mu, m)};
     // Start on the adjoint equation's solution set, u = y_d + W⁻¹Aᵀφ: Stage I then moves along
     // it (the equation is linear, Newton steps keep it) and Θ_γ is the right merit function.
     x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
@@ -236,7 +240,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
         // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
         // state residual by (γ − γ_old) K μ; the first Newton step removes it.
-        x.phi += (gamma - previous_gamma) * x.mu;
+        // With a control operator B the shift would have to act on ψ = Bᵀφ, which B (not
+        // invertible) does not allow; keep φ then, as the paper does.
+        if (!problem.has_control_operator()) x.phi += (gamma - previous_gamma) * x.mu;
         x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
         previous_gamma = gamma;
         return loop.run(x, gamma);
@@ -249,7 +255,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     result.converged = converged;
     // Return a μ inside dom R: round-off can leave an index a few ulps outside its bounds
     // (at a grounded index μ is set by the state equation).
-    for (int i = 0; i < n; ++i) {
+    for (int i = 0; i < m; ++i) {
         const auto [lo, hi] = problem.regularizer->domain(i);
         x.mu[i] = std::clamp(x.mu[i], lo, hi);
     }

@@ -8,7 +8,7 @@
 namespace madcones::control {
 
 Vector solve_state(const ControlProblem& p, const Vector& mu) {
-    Vector rhs = p.f - mu;
+    Vector rhs = p.f - p.apply_B(mu);
     SparseMatrix A = p.A;
     if (p.kernel) {
         const Vector& z = *p.kernel;

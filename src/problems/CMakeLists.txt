@@ -11,7 +11,10 @@ add_library(problems
   cones/feature_size.cpp
   cones/cone_file.cpp
   cones/results_file.cpp
+  cones/naive_l1_foil.cpp
+  cones/mesh_hierarchy.cpp cones/multires.cpp
   source_placement.cpp
 )
 target_include_directories(problems PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(problems PUBLIC control fem io)
+target_link_libraries(problems PRIVATE OpenMeshCore OpenMeshTools)

@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "cgal_mesh.hpp"
+#include "control/backend_factory.hpp"
 #include "control/cholmod_backend.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/variant_factory.hpp"
@@ -45,4 +46,28 @@ TEST_CASE("NOTES §4 reference objectives, energies, cone counts and total angle
         // The independent implementation needed 30–49 linear solves.
         CHECK(r.solve.linear_solves <= 60);
     }
+}
+
+TEST_CASE("the naive L¹-function foil (Fig. 8) is never better than the measure norm", "[cones][foil]") {
+    auto m = test::load_cgal("cow.off");
+    problems::ConeSettings s;
+    auto measure = problems::make_cone_problem("closed", *m->geometry, s);
+    auto foil = problems::make_cone_problem("l1-foil", *m->geometry, s);
+    control::CholmodBackend cholmod;
+    const auto rm = problems::solve_cones(*measure, cholmod);
+    // A control operator B ≠ I needs the unreduced backend; the reduced one says so.
+    CHECK_THROWS_WITH(problems::solve_cones(*foil, cholmod), Catch::Contains("unreduced backend"));
+    auto eigen = control::make_backend("eigen");
+    const auto rf = problems::solve_cones(*foil, *eigen);
+    INFO("foil objective " << rf.objective() << " gap " << rf.solve.certificate.gap << ", measure " << rm.objective());
+    CHECK(rf.solve.converged);
+    CHECK(std::abs(rf.solve.certificate.relative_gap()) <= 1e-6);  // Stage I only, γ = 1e-10
+    // Σ_i |(Bq)_i| ≤ Σ_t |q_t|: the foil's optimum is feasible for the measure problem at no
+    // higher cost, so the measure optimum is at most the foil's objective.
+    CHECK(rm.objective() <= rf.objective() + 1e-6);
+    // Curvature smeared over triangles: more vertices carry some of it than cones in the optimum.
+    CHECK(rf.raw.cones.size() > rm.raw.cones.size());
+    double sum = 0;
+    for (const auto& c : rf.raw.cones) sum += c.angle;
+    CHECK(sum == Approx(4 * std::numbers::pi).margin(1e-8));
 }

@@ -5,11 +5,12 @@
 #include "problems/cones/closed_surface.hpp"
 #include "problems/cones/dirichlet.hpp"
 #include "problems/cones/free_boundary.hpp"
+#include "problems/cones/naive_l1_foil.hpp"
 
 namespace madcones::problems {
 
 std::vector<std::string> variant_names() {
-    return {"auto", "closed", "dirichlet", "optimal-dirichlet", "neumann", "polygonal", "convex"};
+    return {"auto", "closed", "dirichlet", "optimal-dirichlet", "neumann", "polygonal", "convex", "l1-foil"};
 }
 
 std::unique_ptr<ConeProblem> make_cone_problem(const std::string& variant, const fem::MeshGeometry& g, ConeSettings s) {
@@ -21,6 +22,7 @@ std::unique_ptr<ConeProblem> make_cone_problem(const std::string& variant, const
     if (v == "neumann") return std::make_unique<NeumannCones>(g, std::move(s));
     if (v == "polygonal") return std::make_unique<PolygonalBoundaryCones>(g, std::move(s));
     if (v == "convex") return std::make_unique<ConvexBoundaryCones>(g, std::move(s));
+    if (v == "l1-foil") return std::make_unique<NaiveL1FunctionCones>(g, std::move(s));
     throw std::invalid_argument("unknown variant '" + variant + "'");
 }
 
