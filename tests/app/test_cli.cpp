@@ -90,7 +90,7 @@ TEST_CASE("main job writes every result file and a JSON summary", "[app]") {
     CHECK(text.find("lion-head.off") != std::string::npos);
 }
 
-TEST_CASE("--one-based shifts the cone file's indices by one", "[app]") {
+TEST_CASE("one-based output shifts the cone file's indices by one", "[app]") {
     const fs::path dir = fresh_dir("madcones_cli_base");
     for (const char* base : {"0", "1"}) {
         const std::string prefix = (dir / (std::string("cow") + base)).string();

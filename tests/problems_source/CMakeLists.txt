@@ -1,0 +1,3 @@
+add_executable(test_problems_source test_source_placement.cpp)
+target_link_libraries(test_problems_source PRIVATE problems io test_main)
+catch_discover_tests(test_problems_source PROPERTIES LABELS problems)
