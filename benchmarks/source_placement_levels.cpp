@@ -41,7 +41,7 @@ double max_edge_length(const fem::MeshGeometry& geo) {
 int usage(const char* argv0) {
     std::fprintf(stderr,
                  "usage: %s [--shape square|disc] [--h H] [--levels N] [--alpha A] [--noise S] [--gamma-ratio R] "
-                 "[--saddle-ratio Q] [--verbose] [--history]\n",
+                 "[--saddle-ratio Q] [--density-regularization] [--verbose] [--history]\n",
                  argv0);
     return 2;
 }
@@ -52,10 +52,11 @@ int main(int argc, char** argv) {
     std::string shape = "square";
     double h0 = 0.1, alpha = 1e-4, noise = 0, ratio = 10, saddle = 0.1;
     int levels = 3;
-    bool verbose = false, history = false;
+    bool verbose = false, history = false, density = false;
     for (int i = 1; i < argc; ++i) {
         const bool has_value = i + 1 < argc;
         if (!std::strcmp(argv[i], "--verbose")) verbose = true;
+        else if (!std::strcmp(argv[i], "--density-regularization")) density = true;
         else if (!std::strcmp(argv[i], "--history")) history = true;
         else if (!has_value) return usage(argv[0]);
         else if (!std::strcmp(argv[i], "--shape")) shape = argv[++i];
@@ -91,7 +92,10 @@ int main(int argc, char** argv) {
         const fem::Vector y_d = problems::SourcePlacement::target_from_sources(geo, kTruth, noise);
         const problems::SourcePlacement sp(geo, y_d, alpha);
         control::CholmodBackend backend;
-        const control::SolveResult r = control::solve(sp.control_problem(), backend, options);
+        // --density-regularization: Moreau–Yosida term on the density μ/M (mesh-independent γ).
+        control::ControlProblem cp = sp.control_problem();
+        if (density) cp.regularization_weight = cp.W.cwiseInverse();
+        const control::SolveResult r = control::solve(cp, backend, options);
 
         std::string steps;
         int max_steps = 0;

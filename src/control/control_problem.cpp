@@ -13,6 +13,10 @@ void ControlProblem::check() const {
     if (has_control_operator() && B.rows() != n) throw std::invalid_argument("control problem: B must have n rows");
     if (!regularizer || regularizer->size() != num_controls())
         throw std::invalid_argument("control problem: regularizer missing or of the wrong size");
+    if (regularization_weight.size() &&
+        (regularization_weight.size() != num_controls() || !(regularization_weight.array() > 0.0).all() ||
+         !regularization_weight.allFinite()))
+        throw std::invalid_argument("control problem: regularization weights must be positive, one per control");
     if (!f.allFinite() || !W.allFinite()) throw std::invalid_argument("control problem: non-finite data");
     if (kernel) {
         if (kernel->size() != n || !(kernel->array() > 0.0).all())

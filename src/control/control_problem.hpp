@@ -38,6 +38,11 @@ struct ControlProblem {
     Vector y_target;  // y_d; empty means zero
     std::optional<Vector> kernel;  // z > 0 with A z = 0 and Aᵀ z = 0, if A is singular
     std::shared_ptr<const Regularizer> regularizer;
+    // Per-control weight s_j of the Moreau–Yosida term (γ/2) Σ_j s_j μ_j² (empty: 1, the
+    // paper's nodal choice). With s_j = 1/M_jj the term is (γ/2)‖μ/M‖²_{L²(M)}, the L² norm of
+    // the measure's density: a fixed γ then means the same on every refinement of a mesh.
+    Vector regularization_weight;
+    double my_weight(int j) const { return regularization_weight.size() ? regularization_weight[j] : 1.0; }
 
     int size() const { return static_cast<int>(f.size()); }
     bool has_control_operator() const { return B.size() != 0; }

@@ -17,7 +17,10 @@ struct Balance {
         const Regularizer& R = *p.regularizer;
         double s = 0.0;
         for (int j = 0; j < p.num_controls(); ++j)
-            if (w[j] != 0.0) s += w[j] * R.prox(j, (psi[j] + c * w[j]) / gamma, 1.0 / gamma).value;
+            if (w[j] != 0.0) {
+                const double gj = gamma * p.my_weight(j);
+                s += w[j] * R.prox(j, (psi[j] + c * w[j]) / gj, 1.0 / gj).value;
+            }
         return s - target;
     }
 };
@@ -99,7 +102,10 @@ void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, doubl
     }
     phi += c * z;
     const Regularizer& R = *p.regularizer;
-    for (int j = 0; j < p.num_controls(); ++j) mu[j] = R.prox(j, (psi[j] + c * w[j]) / gamma, 1.0 / gamma).value;
+    for (int j = 0; j < p.num_controls(); ++j) {
+        const double gj = gamma * p.my_weight(j);
+        mu[j] = R.prox(j, (psi[j] + c * w[j]) / gj, 1.0 / gj).value;
+    }
 }
 
 }  // namespace madcones::control

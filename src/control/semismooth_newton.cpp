@@ -44,7 +44,10 @@ public:
     // In Stage I μ is a function of φ; keep it so (the paper's F_γ has no μ unknown).
     void apply_regularized_control(Iterate& x, double gamma) const {
         const Vector psi = p_.apply_Bt(x.phi);
-        for (int j = 0; j < p_.num_controls(); ++j) x.mu[j] = R_.prox(j, psi[j] / gamma, 1.0 / gamma).value;
+        for (int j = 0; j < p_.num_controls(); ++j) {
+            const double gj = gamma * p_.my_weight(j);
+            x.mu[j] = R_.prox(j, psi[j] / gj, 1.0 / gj).value;
+        }
     }
 
     Evaluation evaluate(const Iterate& x, double gamma) const {
@@ -57,7 +60,8 @@ public:
         e.prox_value.resize(m);
         const Vector psi = p_.apply_Bt(x.phi);
         for (int i = 0; i < m; ++i) {
-            const ProxValue pv = gamma > 0 ? R_.prox(i, psi[i] / gamma, 1.0 / gamma) : R_.prox(i, x.mu[i] + psi[i], 1.0);
+            const double gi = gamma * p_.my_weight(i);
+            const ProxValue pv = gamma > 0 ? R_.prox(i, psi[i] / gi, 1.0 / gi) : R_.prox(i, x.mu[i] + psi[i], 1.0);
             e.prox_value[i] = pv.value;
             e.slope[i] = pv.slope;
             e.r_control[i] = x.mu[i] - pv.value;
@@ -74,7 +78,8 @@ public:
         s.r_control = e.r_control;
         if (gamma > 0) {
             s.a = Vector::Ones(n);
-            s.b = e.slope / gamma;
+            s.b.resize(n);
+            for (int j = 0; j < n; ++j) s.b[j] = e.slope[j] / (gamma * p_.my_weight(j));
         } else {
             s.a = Vector::Ones(n) - e.slope;
             s.b = e.slope;
@@ -154,7 +159,7 @@ private:
     }
 
     // Stage I objective: the Moreau–Yosida regularised pre-dual, written as a function to
-    // minimise, Θ_γ(φ) = ½ vᵀW v − gᵀφ + Σ_i (r_i + γ/2·²)*(φ_i), v = W⁻¹Aᵀφ. Its gradient is
+    // minimise, Θ_γ(φ) = ½ vᵀW v − gᵀφ + Σ_i (r_i + γ s_i/2·²)*(ψ_i), v = W⁻¹Aᵀφ, ψ = Bᵀφ. Its gradient is
     // the state residual and the Newton matrix is its (generalised) Hessian, so the Newton
     // direction is a descent direction and Armijo backtracking on Θ_γ globalises Stage I.
     double stage1_objective(const Iterate& x, double gamma) const {
@@ -162,7 +167,7 @@ private:
         const Vector psi = p_.apply_Bt(x.phi);
         double conj = 0.0;
         for (int i = 0; i < p_.num_controls(); ++i)
-            conj += psi[i] * x.mu[i] - R_.value(i, x.mu[i]) - 0.5 * gamma * x.mu[i] * x.mu[i];
+            conj += psi[i] * x.mu[i] - R_.value(i, x.mu[i]) - 0.5 * gamma * p_.my_weight(i) * x.mu[i] * x.mu[i];
         return 0.5 * v.dot(p_.W.cwiseProduct(v)) - g_.dot(x.phi) + conj;
     }
 
@@ -242,7 +247,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         // state residual by (γ − γ_old) K μ; the first Newton step removes it.
         // With a control operator B the shift would have to act on ψ = Bᵀφ, which B (not
         // invertible) does not allow; keep φ then, as the paper does.
-        if (!problem.has_control_operator()) x.phi += (gamma - previous_gamma) * x.mu;
+        if (!problem.has_control_operator()) {
+            for (int j = 0; j < m; ++j) x.phi[j] += (gamma - previous_gamma) * problem.my_weight(j) * x.mu[j];
+        }
         x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
         previous_gamma = gamma;
         return loop.run(x, gamma);

@@ -147,7 +147,7 @@ TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[
     fs::remove(weights);
 }
 
-TEST_CASE("--help lists the options and examples", "[app]") {
+TEST_CASE("help lists the options and examples", "[app]") {
     const Run r = run("--help");
     CHECK(r.status == 0);
     for (const char* s : {"--lambda", "--variant", "--steps", "--backend", "--output", "--json", "--quiet", "Examples"})

@@ -161,3 +161,22 @@ TEST_CASE("history records and monitor", "[control][continuation]") {
     CHECK(opt.gammas.front() == 1.0);
     CHECK(opt.gammas.back() == Approx(1e-10).epsilon(1e-12));
 }
+
+TEST_CASE("Moreau–Yosida weights change the path, not the optimum", "[control][continuation]") {
+    // The weights s_j of (γ/2) Σ s_j μ_j² only shape Stage I; Stage II solves the same exact
+    // problem, so the certified optimum must not depend on them.
+    const auto d = spd_data(11);
+    auto R = std::make_shared<WeightedMeasureNorm>(0.3, d.weights);
+    ControlProblem p = make_problem(d.A, d.W, d.f, d.y_d, R);
+    CholmodBackend backend;
+    const SolveResult plain = solve(p, backend);
+    p.regularization_weight = d.W.cwiseInverse();  // the density-weighted choice
+    const SolveResult weighted = solve(p, backend);
+    REQUIRE(plain.converged);
+    REQUIRE(weighted.converged);
+    CHECK(weighted.certificate.primal == Approx(plain.certificate.primal).epsilon(1e-12));
+    CHECK((weighted.mu - plain.mu).lpNorm<Eigen::Infinity>() < 1e-10);
+    CHECK(weighted.certificate.relative_gap() <= 1e-9);
+    p.regularization_weight = Vector::Constant(p.size(), -1.0);
+    CHECK_THROWS_AS(solve(p, backend), std::invalid_argument);
+}
