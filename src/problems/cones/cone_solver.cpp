@@ -39,11 +39,22 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     ConeResult r;
     r.variant = problem.variant();
     r.lambda = problem.settings().lambda;
-    r.solve = control::solve(problem.control_problem(), backend, options.solver);
+    control::SolverOptions solver = options.solver;
+    // With face densities (the L¹ foil) the exact Stage II system constrains Bᵀδφ on the
+    // active faces, whose columns of B become linearly dependent as the active set moves:
+    // PDAS breaks down. The foil stops at the smallest γ; its certificate says how close that is.
+    if (problem.control_problem().has_control_operator()) solver.stage2 = false;
+    r.solve = control::solve(problem.control_problem(), backend, solver, options.initial);
 
     const fem::Vector cone_mu = problem.fields(r.solve).mu;  // cone sites only, per vertex
     r.raw = configuration(problem, extract_cones(cone_mu, options.cone_tolerance), r.solve.u, r.solve.phi, r.solve.mu);
     r.clusters = cluster_cones(r.raw.cones, problem.geometry());
+    if (problem.num_sites() == 0) {
+        // Controls that are not vertex measures (the L¹ foil): merged = raw, nothing to re-optimise.
+        r.merged = r.raw;
+        r.reoptimization_note = "controls are not cone sites";
+        return r;
+    }
 
     // Merged cones: same boundary data, state re-solved (no optimisation).
     const auto merged = merged_cones(r.clusters);

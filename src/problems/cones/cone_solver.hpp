@@ -15,6 +15,7 @@ struct ConeSolveOptions {
     control::SolverOptions solver;
     double cone_tolerance = 1e-12;  // |μ| above this is a cone (§6.1)
     bool reoptimize = true;         // re-optimise the angles on the merged support
+    control::InitialGuess initial;  // warm start of the convex solve (e.g. multires.hpp); empty: zero
 };
 
 // A cone set with the fields and energy it produces (every other control at its optimum).
