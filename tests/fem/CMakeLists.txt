@@ -7,4 +7,7 @@ add_executable(test_fem
 )
 target_link_libraries(test_fem PRIVATE fem io test_main)
 target_compile_definitions(test_fem PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
-catch_discover_tests(test_fem PROPERTIES LABELS fem)
+# Gmsh (sphere/disc generation) leaks inside its mesher; the suppressions only matter in
+# sanitizer builds.
+catch_discover_tests(test_fem PROPERTIES LABELS fem
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")

@@ -10,4 +10,4 @@ target_link_libraries(test_io PRIVATE io test_main Catch2::Catch2)
 target_compile_definitions(test_io PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 # The suppressions only matter in sanitizer builds (they silence Gmsh-internal leaks).
 catch_discover_tests(test_io PROPERTIES LABELS io
-                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+                     ENVIRONMENT "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
