@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstddef>
+#include <numeric>
 #include <unordered_map>
 #include <vector>
 
@@ -67,6 +68,21 @@ RawMesh collect_gmsh_triangles(const std::string& source) {
         raw.face_label.push_back(static_cast<long long>(element_tags[t]));
     }
     return raw;
+}
+
+int add_gmsh_surface(const fem::SurfaceMesh& mesh) {
+    const int surface = gmsh::model::addDiscreteEntity(2);
+    std::vector<std::size_t> node_tags(mesh.num_vertices());
+    std::iota(node_tags.begin(), node_tags.end(), std::size_t{1});
+    const std::vector<double> coords(mesh.positions.data(), mesh.positions.data() + mesh.positions.size());
+    gmsh::model::mesh::addNodes(2, surface, node_tags, coords);
+    std::vector<std::size_t> element_tags(mesh.num_triangles());
+    std::iota(element_tags.begin(), element_tags.end(), std::size_t{1});
+    std::vector<std::size_t> element_nodes(mesh.triangles.size());
+    for (int t = 0; t < mesh.num_triangles(); ++t)
+        for (int c = 0; c < 3; ++c) element_nodes[3 * t + c] = static_cast<std::size_t>(mesh.triangles(t, c)) + 1;
+    gmsh::model::mesh::addElementsByType(surface, 2, element_tags, element_nodes);
+    return surface;
 }
 
 }  // namespace madcones::io

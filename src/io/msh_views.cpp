@@ -1,5 +1,7 @@
 #include "io/msh_views.hpp"
 
+#include "io/gmsh_triangles.hpp"
+
 #include <cstddef>
 #include <numeric>
 
@@ -52,17 +54,7 @@ void write_to(const std::filesystem::path& file, const fem::SurfaceMesh& mesh, c
     const std::string name = file.string();
     GmshSession::get().run(name, [&] {
         SavedOptions saved;
-        const int surface = gmsh::model::addDiscreteEntity(2);
-        std::vector<std::size_t> node_tags(mesh.num_vertices());
-        std::iota(node_tags.begin(), node_tags.end(), std::size_t{1});
-        const std::vector<double> coords(mesh.positions.data(), mesh.positions.data() + mesh.positions.size());
-        gmsh::model::mesh::addNodes(2, surface, node_tags, coords);
-        std::vector<std::size_t> element_tags(mesh.num_triangles());
-        std::iota(element_tags.begin(), element_tags.end(), std::size_t{1});
-        std::vector<std::size_t> element_nodes(mesh.triangles.size());
-        for (int t = 0; t < mesh.num_triangles(); ++t)
-            for (int c = 0; c < 3; ++c) element_nodes[3 * t + c] = static_cast<std::size_t>(mesh.triangles(t, c)) + 1;
-        gmsh::model::mesh::addElementsByType(surface, 2, element_tags, element_nodes);
+        add_gmsh_surface(mesh);
 
         gmsh::option::setNumber("Mesh.MshFileVersion", 4.1);
         gmsh::option::setNumber("Mesh.Binary", 0);
@@ -72,6 +64,8 @@ void write_to(const std::filesystem::path& file, const fem::SurfaceMesh& mesh, c
         gmsh::option::setNumber("PostProcessing.SaveMesh", 0);
         std::string model;
         gmsh::model::getCurrent(model);
+        std::vector<std::size_t> node_tags(mesh.num_vertices());  // as add_gmsh_surface numbers them
+        std::iota(node_tags.begin(), node_tags.end(), std::size_t{1});
         for (const NodeView& view : views) {
             const int tag = gmsh::view::add(view.name);
             const std::vector<double> data(view.values.data(), view.values.data() + view.values.size());

@@ -21,14 +21,7 @@ ClosedSurfaceCones::ClosedSurfaceCones(const fem::MeshGeometry& geometry, ConeSe
 }
 
 ConeFields ClosedSurfaceCones::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {
-    ConeFields out;
-    out.u = u;
-    out.log_scale = -u;
-    out.phi = phi;
-    out.mu = mu;
-    out.boundary_curvature = fem::Vector::Zero(u.size());
-    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
-    return out;
+    return fields_on_all_vertices(u, phi, mu);
 }
 
 }  // namespace madcones::problems

@@ -40,6 +40,17 @@ fem::Vector ConeProblem::cone_weight() const {
     return w;
 }
 
+ConeFields ConeProblem::fields_on_all_vertices(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {
+    ConeFields out;
+    out.u = u;
+    out.log_scale = -u;
+    out.phi = phi;
+    out.mu = mu;
+    out.boundary_curvature = fem::Vector::Zero(u.size());
+    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
+    return out;
+}
+
 void ConeProblem::set_sites(std::vector<int> vertices, std::vector<SiteKind> kinds) {
     site_vertex_ = std::move(vertices);
     site_kind_ = std::move(kinds);

@@ -57,6 +57,9 @@ public:
 
 protected:
     fem::Vector distortion_weight() const;  // w_E (defaults filled in)
+    // Fields when the engine's unknowns are all the vertices (closed and free-boundary
+    // variants): u, −u, φ and μ as they are, no boundary curvature, energy ½uᵀWu.
+    ConeFields fields_on_all_vertices(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const;
     fem::Vector cone_weight() const;        // w_R with free cones at zero cost
     // For variants with the kernel: Gauss–Bonnet (Σ cones + Σ boundary turning = 2πχ) must
     // be reachable within the angle bounds and masks; throws std::invalid_argument saying so.

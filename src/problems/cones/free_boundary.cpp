@@ -32,18 +32,12 @@ FreeBoundaryConeProblem::FreeBoundaryConeProblem(const fem::MeshGeometry& geomet
 }
 
 ConeFields FreeBoundaryConeProblem::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& mu) const {
-    ConeFields out;
-    out.u = u;
-    out.log_scale = -u;
-    out.phi = phi;
-    out.mu = mu;
-    out.boundary_curvature = fem::Vector::Zero(u.size());
+    ConeFields out = fields_on_all_vertices(u, phi, mu);
     for (int v = 0; v < u.size(); ++v)
         if (site_kind(v) == SiteKind::boundary_data) {
             out.boundary_curvature[v] = mu[v];
             out.mu[v] = 0.0;
         }
-    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
     return out;
 }
 

@@ -35,14 +35,7 @@ NaiveL1FunctionCones::NaiveL1FunctionCones(const fem::MeshGeometry& g, ConeSetti
 }
 
 ConeFields NaiveL1FunctionCones::fields(const fem::Vector& u, const fem::Vector& phi, const fem::Vector& q) const {
-    ConeFields out;
-    out.u = u;
-    out.log_scale = -u;
-    out.phi = phi;
-    out.mu = problem_.B * q;
-    out.boundary_curvature = fem::Vector::Zero(u.size());
-    out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u));
-    return out;
+    return fields_on_all_vertices(u, phi, problem_.B * q);
 }
 
 }  // namespace madcones::problems
