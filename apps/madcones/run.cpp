@@ -14,6 +14,7 @@
 #include "io/vertex_data.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
+#include "problems/cones/multires.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 namespace madcones::app {
@@ -136,7 +137,9 @@ int run(const RunOptions& o) {
                      mesh.num_vertices(), problem->variant().c_str(), o.lambda, o.backend.c_str());
         opt.solver.monitor = print_progress;
     }
-    const problems::ConeResult result = problems::solve_cones(*problem, *backend, opt);
+    problems::MultiresReport multires_report;
+    const problems::ConeResult result = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report) : problems::solve_cones(*problem, *backend, opt);
+    if (o.multires && !o.quiet) std::fprintf(stderr, "%s", multires_report.summary().c_str());
 
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty()) {

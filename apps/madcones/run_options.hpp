@@ -15,6 +15,7 @@ struct RunOptions {
     double lambda = 0.5;
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
+    bool multires = false; int multires_levels = 4;  // coarse-to-fine warm start (doc/multires.md)
     double cone_tolerance = 1e-12;
     bool reoptimize = true;
     bool allow_cones = true;
