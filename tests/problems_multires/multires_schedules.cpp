@@ -4,9 +4,10 @@
 //   multires_schedules MESH [CONFIG ...]
 // runs the direct solve, then one multires solve per CONFIG, a comma-separated list of
 //   L=levels r=reduction h=handoff_gamma s=split|tail o=overlap(0|1) c=coarse_stage2(0|1)
-//   g=scale_gamma(0|1) m=r|k (transfer: recompute μ | keep μ)
+//   g=scale_gamma(0|1) m=r|k (transfer: recompute μ | keep μ) a=adaptive(0|1)
+//   lh=late_handoff_gamma lc=late_max_iterations lcf=late_max_iterations_finest
 // e.g. `multires_schedules bull.off h=1e-4 h=1e-5,r=0.25,L=3`. Environment: VARIANT (default
-// auto), STEPS (N of the schedule), VERBOSE (every Newton iteration), AGAIN (direct solve
+// auto), STEPS (N of the schedule), MAXIT (max Newton iterations per γ, multires runs), VERBOSE (every Newton iteration), AGAIN (direct solve
 // once more at the end), HIER=L (print the hierarchy's levels and stop).
 #include <chrono>
 #include <cstdio>
@@ -60,6 +61,10 @@ int main(int argc, char** argv) {
         m.hierarchy.reduction = std::stod(get("r", "0.5"));
         m.schedule = get("s", "split") == "split" ? problems::MultiresOptions::Schedule::split : problems::MultiresOptions::Schedule::tail;
         m.handoff_gamma = std::stod(get("h", "1e-4"));
+        m.strategy = std::stoi(get("a", "1")) ? problems::MultiresOptions::Strategy::adaptive : problems::MultiresOptions::Strategy::safe;
+        m.late_handoff_gamma = std::stod(get("lh", "1e-9"));
+        m.late_max_iterations = std::stoi(get("lc", "12"));
+        m.late_max_iterations_finest = std::stoi(get("lcf", "6"));
         m.overlap = std::stoi(get("o", "1"));
         m.coarse_stage2 = std::stoi(get("c", "0"));
         m.scale_gamma = std::stoi(get("g", "1"));
@@ -67,6 +72,7 @@ int main(int argc, char** argv) {
         m.fallback = false;
         problems::MultiresReport rep;
         problems::ConeSolveOptions o2 = opt;
+        if (std::getenv("MAXIT")) o2.solver.max_iterations = std::atoi(std::getenv("MAXIT"));
         if (verbose) o2.solver.monitor = [](const control::IterationRecord& r) { std::printf("   st%d g %.0e it %d |F| %.2e A+ %d A- %d d %d step %.2g\n", r.stage, r.gamma, r.iteration, std::max({r.r_state, r.r_adjoint, r.r_control}), r.num_positive, r.num_negative, r.changes, r.step_length); };
         auto r = problems::solve_cones_multires(*p, *backend, o2, m, &rep);
         std::printf("%s: rel obj diff %.2e gap %.1e fine solves %d (direct %d) total %.3f s (direct %.3f)\n", argv[i],

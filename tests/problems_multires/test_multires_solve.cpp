@@ -26,7 +26,8 @@ void check_same_optimum(const problems::ConeResult& direct, const problems::Cone
     CHECK(multi.variant == direct.variant);
 }
 
-void compare(const std::string& name, const std::string& expected_variant, int levels = 4) {
+void compare(const std::string& name, const std::string& expected_variant,
+             problems::MultiresOptions::Strategy strategy = problems::MultiresOptions::Strategy::adaptive) {
     INFO(name);
     const auto mesh = test::load_cgal(name);
     const auto problem = problems::make_cone_problem("auto", *mesh->geometry, {});
@@ -34,17 +35,21 @@ void compare(const std::string& name, const std::string& expected_variant, int l
     auto backend = control::make_backend("cholmod");
     problems::ConeSolveOptions opt;
     const problems::ConeResult direct = problems::solve_cones(*problem, *backend, opt);
+    problems::MultiresOptions m;  // default: 4 levels, each with half the vertices
+    m.strategy = strategy;
     problems::MultiresReport report;
-    const problems::ConeResult multi = problems::solve_cones_multires(*problem, *backend, opt, levels, &report);
+    const problems::ConeResult multi = problems::solve_cones_multires(*problem, *backend, opt, m, &report);
     INFO(report.summary());
     check_same_optimum(direct, multi);
     CHECK(!report.fell_back);
-    REQUIRE(static_cast<int>(report.levels.size()) == levels);
+    REQUIRE(report.levels.size() == 4);
     for (size_t l = 0; l + 1 < report.levels.size(); ++l) CHECK(report.levels[l].vertices < report.levels[l + 1].vertices);
     CHECK(report.levels.back().vertices == mesh->mesh.num_vertices());
-    // The point of it: fewer (expensive) linear solves on the input mesh.
+    // The point of it: fewer (expensive) linear solves on the input mesh, failed attempts included.
     CHECK(report.levels.back().linear_solves <= direct.solve.linear_solves);
     CHECK(report.levels.back().linear_solves == multi.solve.linear_solves);
+    if (strategy == problems::MultiresOptions::Strategy::safe) CHECK(report.path == "safe");
+    else CHECK((report.path == "late" || report.path == "late → safe"));
     // The post-processing is solve_cones' own.
     REQUIRE(multi.reoptimized.has_value());
     REQUIRE(direct.reoptimized.has_value());
@@ -55,11 +60,17 @@ void compare(const std::string& name, const std::string& expected_variant, int l
 }  // namespace
 
 TEST_CASE("multires on a closed mesh: the direct optimum, fewer fine solves", "[multires][solve]") {
-    compare("bull.off", "closed");
+    SECTION("adaptive (bull's cones move between levels: the late hand-off fails, the safe path finishes)") {
+        compare("bull.off", "closed");
+    }
+    SECTION("safe path only") { compare("bull.off", "closed", problems::MultiresOptions::Strategy::safe); }
 }
 
 TEST_CASE("multires on a disc (Dirichlet): the direct optimum, fewer fine solves", "[multires][solve]") {
-    compare("lion-head.off", "dirichlet");
+    SECTION("adaptive (lion-head's two cones stay put: the late hand-off succeeds)") {
+        compare("lion-head.off", "dirichlet");
+    }
+    SECTION("safe path only") { compare("lion-head.off", "dirichlet", problems::MultiresOptions::Strategy::safe); }
 }
 
 TEST_CASE("multires with one level is the direct solve", "[multires][solve]") {

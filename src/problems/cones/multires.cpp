@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <optional>
 
 #include "control/semismooth_newton.hpp"
 #include "problems/cones/variant_factory.hpp"
@@ -95,29 +96,36 @@ control::InitialGuess to_guess(const ConeProblem& p, const VertexState& s, bool 
 }  // namespace
 
 int MultiresReport::total_linear_solves() const {
-    int n = direct_linear_solves;
+    int n = 0;
     for (const auto& l : levels) n += l.linear_solves;
     return n;
 }
 
 std::string MultiresReport::summary() const {
     std::string s;
-    char buf[256];
-    std::snprintf(buf, sizeof buf, "multires    %zu level(s) (asked %d), hierarchy %.3f s, total %.3f s, %d linear solves\n",
-                  levels.size(), levels_requested, hierarchy_seconds, total_seconds, total_linear_solves());
+    char buf[320];
+    std::snprintf(buf, sizeof buf,
+                  "multires    %zu level(s) (asked %d), path %s, hierarchy %.3f s, total %.3f s, %d linear solves\n",
+                  levels.size(), levels_requested, path.c_str(), hierarchy_seconds, total_seconds, total_linear_solves());
     s += buf;
     for (size_t l = 0; l < levels.size(); ++l) {
         const auto& r = levels[l];
-        std::string g;
-        if (!r.gammas.empty()) {
-            std::snprintf(buf, sizeof buf, "γ %.1e…%.1e", r.gammas.front(), r.gammas.back());
-            g = buf;
+        std::snprintf(buf, sizeof buf, "  level %zu %8d vertices %4d solves %8.3f s", l, r.vertices, r.linear_solves,
+                      r.solve_seconds);
+        s += buf;
+        for (const auto& ph : r.phases) {
+            std::string g;
+            if (!ph.gammas.empty()) {
+                std::snprintf(buf, sizeof buf, ph.gammas.size() > 1 ? "γ %.1e…%.1e" : "γ %.1e", ph.gammas.front(),
+                              ph.gammas.back());
+                g = buf;
+            }
+            if (ph.stage2) g += g.empty() ? "II" : " + II";
+            std::snprintf(buf, sizeof buf, " | %s %s: %d%s", ph.name.c_str(), g.c_str(), ph.linear_solves,
+                          ph.converged ? "" : " ✗");
+            s += buf;
         }
-        if (r.stage2) g += g.empty() ? "Stage II" : " + Stage II";
-        std::snprintf(buf, sizeof buf,
-                      "  level %zu   %7d vertices  %-26s %3d solves  %7.3f s solve  %6.3f s mesh  objective %.10g%s\n", l,
-                      r.vertices, g.c_str(), r.linear_solves, r.solve_seconds, r.mesh_seconds, r.objective,
-                      r.converged ? "" : "  (not converged)");
+        std::snprintf(buf, sizeof buf, " | objective %.10g\n", r.objective);
         s += buf;
     }
     for (const auto& n : notes) s += "  note: " + n + "\n";
@@ -148,6 +156,150 @@ ConeSettings coarsen_settings(const ConeSettings& finer, const MeshLevel& coarse
     return s;
 }
 
+namespace {
+
+// The solves of one multires run: problems per level, the report, and the transfers.
+class Multires {
+public:
+    Multires(const ConeProblem& fine, control::LinearSolverBackend& backend, const ConeSolveOptions& options,
+             const MultiresOptions& m, const MeshHierarchy& h, std::vector<std::unique_ptr<ConeProblem>> coarse,
+             MultiresReport& rep)
+        : fine_(fine), backend_(backend), options_(options), m_(m), h_(h), coarse_(std::move(coarse)), rep_(rep),
+          L_(h.num_levels()), work_(plan(m, options.solver, L_)), safe_(L_) {
+        const std::vector<double>& G = options.solver.gammas;
+        late_first_ = 0;
+        while (late_first_ < static_cast<int>(G.size()) && G[late_first_] > m.late_handoff_gamma) ++late_first_;
+    }
+
+    const ConeProblem& problem(int l) const { return l == L_ - 1 ? fine_ : *coarse_[l]; }
+    // The late solves on the input mesh (a failed attempt included), to be accounted to the
+    // answer's SolveResult.
+    const std::vector<control::SolveResult>& finest_attempts() const { return finest_attempts_; }
+    double gamma_scale(int l) const {
+        return m_.scale_gamma ? static_cast<double>(h_.levels[l]->mesh.num_vertices()) / h_.finest().mesh.num_vertices()
+                              : 1.0;
+    }
+
+    // One control::solve on level l; `cap` > 0 limits Newton steps per γ and stage.
+    control::SolveResult run(int l, const std::string& name, std::vector<double> gammas, bool stage2,
+                             const control::InitialGuess& guess, int cap = 0) {
+        control::SolverOptions so = options_.solver;
+        for (double& g : gammas) g *= gamma_scale(l);
+        so.gammas = gammas;
+        so.stage2 = stage2;
+        if (cap > 0) so.max_iterations = cap;
+        control::SolveResult r = control::solve(problem(l).control_problem(), backend_, so, guess);
+        record(l, name, gammas, stage2, r);
+        return r;
+    }
+
+    void record(int l, const std::string& name, const std::vector<double>& gammas, bool stage2,
+                const control::SolveResult& r) {
+        MultiresLevelReport& lr = rep_.levels[l];
+        if (l == L_ - 1 && name == "late") finest_attempts_.push_back(r);
+        lr.phases.push_back({name, gammas, stage2, r.linear_solves, r.seconds, r.converged});
+        lr.linear_solves += r.linear_solves;
+        lr.solve_seconds += r.seconds;
+        lr.converged = r.converged;
+        lr.objective = r.certificate.primal;
+        lr.gap = r.certificate.gap;
+    }
+
+    // The safe path's state leaving level l (l < L − 1), on level l's vertices; computed on
+    // first use, from the coarser levels' states.
+    const VertexState& safe_state(int l) {
+        if (!safe_[l]) {
+            const bool keep = m_.transfer == MultiresOptions::Transfer::keep_mu;
+            const control::InitialGuess guess =
+                l == 0 ? control::InitialGuess{} : to_guess(problem(l), prolong(safe_state(l - 1), *h_.levels[l - 1]), keep);
+            const control::SolveResult r = run(l, "safe", work_[l].gammas, work_[l].stage2, guess);
+            if (!r.converged) rep_.notes.push_back("level " + std::to_string(l) + " did not converge (used as warm start)");
+            const double last = !keep || work_[l].stage2 || work_[l].gammas.empty() ? 0.0
+                                                                                       : work_[l].gammas.back() * gamma_scale(l);
+            safe_[l] = to_vertices(problem(l), r, last);
+            if (l == 0) coarsest_safe_ = r;
+        }
+        return *safe_[l];
+    }
+
+    // Adaptive path: the coarsest level's exact optimum, then the late hand-off level by level.
+    // Returns the finest level's converged late solve, or nothing if some level failed.
+    std::optional<control::SolveResult> late_path() {
+        const std::vector<double>& G = options_.solver.gammas;
+        safe_state(0);  // saved for the safe path, and the start of the coarsest's continuation
+        const control::SolveResult& r0 = *coarsest_safe_;
+        control::SolveResult exact = r0;
+        if (!work_[0].stage2) {
+            const int done = static_cast<int>(work_[0].gammas.size());
+            const double g = work_[0].gammas.empty() ? 0.0 : work_[0].gammas.back() * gamma_scale(0);
+            exact = run(0, "exact", std::vector<double>(G.begin() + done, G.end()), true,
+                        control::InitialGuess{{}, r0.phi - g * r0.mu, r0.mu});
+            if (!exact.converged) return std::nullopt;
+        }
+        VertexState state = to_vertices(problem(0), exact, 0.0);
+        const std::vector<double> late(G.begin() + late_first_, G.end());
+        for (int l = 1; l < L_; ++l) {
+            const int cap = l == L_ - 1 ? m_.late_max_iterations_finest : m_.late_max_iterations;
+            control::InitialGuess guess = to_guess(problem(l), prolong(state, *h_.levels[l - 1]), true);
+            // First the first late γ alone (where a misplaced cone shows), then the rest.
+            std::vector<double> rest = late;
+            if (!late.empty()) {
+                const control::SolveResult r1 = run(l, "late", {late.front()}, false, guess, cap);
+                if (!r1.converged) return fail(l);
+                guess = control::InitialGuess{{}, r1.phi - late.front() * gamma_scale(l) * r1.mu, r1.mu};
+                rest.erase(rest.begin());
+            }
+            const control::SolveResult r2 = run(l, "late", rest, true, guess, cap);
+            if (!r2.converged) return fail(l);
+            if (l == L_ - 1) return r2;
+            state = to_vertices(problem(l), r2, 0.0);
+        }
+        return std::nullopt;
+    }
+
+    std::optional<control::SolveResult> fail(int l) {
+        rep_.notes.push_back("late hand-off failed on level " + std::to_string(l) + " (" +
+                             std::to_string(h_.levels[l]->mesh.num_vertices()) + " vertices): safe path");
+        return std::nullopt;
+    }
+
+    // Safe path on the finest level: solve_cones from the prolonged safe state.
+    ConeSolveOptions safe_finest_options() {
+        ConeSolveOptions fo = options_;
+        fo.solver.gammas = work_[L_ - 1].gammas;
+        fo.solver.stage2 = work_[L_ - 1].stage2;
+        const bool keep = m_.transfer == MultiresOptions::Transfer::keep_mu;
+        fo.initial = to_guess(fine_, prolong(safe_state(L_ - 2), *h_.levels[L_ - 2]), keep);
+        return fo;
+    }
+
+private:
+    const ConeProblem& fine_;
+    control::LinearSolverBackend& backend_;
+    const ConeSolveOptions& options_;
+    const MultiresOptions& m_;
+    const MeshHierarchy& h_;
+    std::vector<std::unique_ptr<ConeProblem>> coarse_;
+    MultiresReport& rep_;
+    int L_;
+    std::vector<LevelWork> work_;
+    std::vector<std::optional<VertexState>> safe_;
+    std::optional<control::SolveResult> coarsest_safe_;
+    int late_first_ = 0;
+    std::vector<control::SolveResult> finest_attempts_;
+};
+
+// The convex solves of several calls on one problem, as one SolveResult (the last one's
+// iterate and certificate).
+void prepend(control::SolveResult& into, const control::SolveResult& before) {
+    into.linear_solves += before.linear_solves;
+    into.seconds += before.seconds;
+    into.solve_seconds += before.solve_seconds;
+    into.history.insert(into.history.begin(), before.history.begin(), before.history.end());
+}
+
+}  // namespace
+
 ConeResult solve_cones_multires(const ConeProblem& fine, control::LinearSolverBackend& backend,
                                 const ConeSolveOptions& options, const MultiresOptions& multires,
                                 MultiresReport* report) {
@@ -156,27 +308,34 @@ ConeResult solve_cones_multires(const ConeProblem& fine, control::LinearSolverBa
     MultiresReport& rep = report ? *report : local;
     rep = MultiresReport{};
     rep.levels_requested = multires.hierarchy.levels;
+    const int nf = fine.geometry().mesh().num_vertices();
+
+    auto direct = [&](const std::string& why) {
+        if (!why.empty()) rep.notes.push_back(why);
+        rep.path = rep.path.empty() ? "direct" : rep.path + " → direct";
+        rep.levels.resize(std::max<size_t>(rep.levels.size(), 1));
+        MultiresLevelReport& lr = rep.levels.back();
+        lr.vertices = nf;
+        lr.triangles = fine.geometry().mesh().num_triangles();
+        const auto ts = Clock::now();
+        ConeResult result = solve_cones(fine, backend, options);
+        lr.phases.push_back({"direct", options.solver.gammas, options.solver.stage2, result.solve.linear_solves,
+                             result.solve.seconds, result.solve.converged});
+        lr.linear_solves += result.solve.linear_solves;
+        lr.solve_seconds += result.solve.seconds;
+        lr.postprocess_seconds = seconds_since(ts) - result.solve.seconds;
+        lr.converged = result.solve.converged;
+        lr.objective = result.solve.certificate.primal;
+        lr.gap = result.solve.certificate.gap;
+        rep.total_seconds = seconds_since(t0);
+        return result;
+    };
 
     // The transfer maps engine indices through the vertex sites; controls that are not one per
     // site (the L¹ foil's face densities) get the direct solve.
     const control::ControlProblem& fcp = fine.control_problem();
-    if (fine.num_sites() != fcp.size() || fcp.has_control_operator()) {
-        rep.notes.push_back("variant " + fine.variant() + " has no per-vertex controls: solved directly");
-        ConeResult result = solve_cones(fine, backend, options);
-        MultiresLevelReport lr;
-        lr.vertices = fine.geometry().mesh().num_vertices();
-        lr.triangles = fine.geometry().mesh().num_triangles();
-        lr.gammas = options.solver.gammas;
-        lr.stage2 = options.solver.stage2;
-        lr.linear_solves = result.solve.linear_solves;
-        lr.solve_seconds = result.solve.seconds;
-        lr.converged = result.solve.converged;
-        lr.objective = result.solve.certificate.primal;
-        lr.gap = result.solve.certificate.gap;
-        rep.levels.push_back(lr);
-        rep.total_seconds = seconds_since(t0);
-        return result;
-    }
+    if (fine.num_sites() != fcp.size() || fcp.has_control_operator())
+        return direct("variant " + fine.variant() + " has no per-vertex controls: solved directly");
 
     HierarchyOptions ho = multires.hierarchy;
     ho.locked_vertices = fine.settings().free_cones;  // keep prescribed cones on every level
@@ -184,89 +343,69 @@ ConeResult solve_cones_multires(const ConeProblem& fine, control::LinearSolverBa
     rep.hierarchy_seconds = h.seconds;
     rep.notes = h.notes;
     const int L = h.num_levels();
-    const std::vector<LevelWork> work = plan(multires, options.solver, L);
+    rep.levels.resize(L);
+    for (int l = 0; l < L; ++l) {
+        rep.levels[l].vertices = h.levels[l]->mesh.num_vertices();
+        rep.levels[l].triangles = h.levels[l]->mesh.num_triangles();
+        rep.levels[l].mesh_seconds = h.levels[l]->seconds;
+    }
+    if (L == 1) return direct("");
 
-    // Settings per level, finest first.
-    std::vector<ConeSettings> settings(L);
-    settings[L - 1] = fine.settings();
-    for (int l = L - 2; l >= 0; --l) settings[l] = coarsen_settings(settings[l + 1], *h.levels[l]);
-
-    VertexState state;
-    bool have_state = false;
-    const bool keep_mu = multires.transfer == MultiresOptions::Transfer::keep_mu;
-    const int n_finest = fine.geometry().mesh().num_vertices();
-    for (int l = 0; l + 1 < L; ++l) {
-        const MeshLevel& level = *h.levels[l];
-        MultiresLevelReport lr;
-        lr.vertices = level.mesh.num_vertices();
-        lr.triangles = level.mesh.num_triangles();
-        lr.gammas = work[l].gammas;
-        lr.stage2 = work[l].stage2;
-        lr.mesh_seconds = level.seconds;
-        const auto tl = Clock::now();
-        std::unique_ptr<ConeProblem> p;
+    // The problem on every coarse level, with the settings carried down by nearest vertex.
+    std::vector<std::unique_ptr<ConeProblem>> coarse(L - 1);
+    ConeSettings s = fine.settings();
+    for (int l = L - 2; l >= 0; --l) {
+        s = coarsen_settings(s, *h.levels[l]);
         try {
-            p = make_cone_problem(fine.variant(), *level.geometry, settings[l]);
+            coarse[l] = make_cone_problem(fine.variant(), *h.levels[l]->geometry, s);
         } catch (const std::exception& e) {
-            rep.notes.push_back("level " + std::to_string(l) + " skipped: " + e.what());
+            return direct("the problem cannot be posed on level " + std::to_string(l) + " (" + e.what() +
+                          "): solved directly");
         }
-        if (p && !work[l].empty()) {
-            try {
-                control::SolverOptions so = options.solver;
-                so.gammas = work[l].gammas;
-                if (multires.scale_gamma)
-                    for (double& g : so.gammas) g *= static_cast<double>(level.mesh.num_vertices()) / n_finest;
-                so.stage2 = work[l].stage2;
-                lr.gammas = so.gammas;
-                const control::InitialGuess guess =
-                    have_state ? to_guess(*p, state, keep_mu) : control::InitialGuess{};
-                const auto ts = Clock::now();
-                const control::SolveResult r = control::solve(p->control_problem(), backend, so, guess);
-                lr.solve_seconds = seconds_since(ts);
-                lr.linear_solves = r.linear_solves;
-                lr.converged = r.converged;
-                lr.objective = r.certificate.primal;
-                lr.gap = r.certificate.gap;
-                if (!r.converged) rep.notes.push_back("level " + std::to_string(l) + " did not converge (used as warm start)");
-                const double last_gamma = !keep_mu || work[l].stage2 || work[l].gammas.empty() ? 0.0 : so.gammas.back();
-                state = to_vertices(*p, r, last_gamma);
-                have_state = true;
-            } catch (const std::exception& e) {
-                rep.notes.push_back("level " + std::to_string(l) + " failed (" + e.what() + "): not used");
-            }
-        }
-        if (have_state) state = prolong(state, level);
-        lr.transfer_seconds = seconds_since(tl) - lr.solve_seconds;
-        rep.levels.push_back(lr);
     }
 
-    // Finest level: the full post-processing of solve_cones from the warm start.
-    MultiresLevelReport lr;
-    lr.vertices = fine.geometry().mesh().num_vertices();
-    lr.triangles = fine.geometry().mesh().num_triangles();
-    lr.gammas = work[L - 1].gammas;
-    lr.stage2 = work[L - 1].stage2;
-    ConeSolveOptions fo = options;
-    if (L > 1 && !have_state) rep.notes.push_back("no coarse level could be solved: direct solve");
-    if (L > 1 && have_state) {
-        fo.solver.gammas = work[L - 1].gammas;
-        fo.solver.stage2 = work[L - 1].stage2;
-        fo.initial = to_guess(fine, state, keep_mu);
+    Multires mr(fine, backend, options, multires, h, std::move(coarse), rep);
+    ConeResult result;
+    bool done = false;
+    try {
+        if (multires.strategy == MultiresOptions::Strategy::adaptive) {
+            if (const auto late = mr.late_path()) {
+                // Finish on the input mesh with solve_cones' Stage II (from the optimum: at most
+                // a step) and post-processing; account the late solves to it.
+                ConeSolveOptions fo = options;
+                fo.solver.gammas.clear();
+                fo.solver.stage2 = true;
+                fo.initial = control::InitialGuess{late->u, late->phi, late->mu};
+                const auto ts = Clock::now();
+                result = solve_cones(fine, backend, fo);
+                mr.record(L - 1, "final", {}, true, result.solve);
+                rep.levels[L - 1].postprocess_seconds = seconds_since(ts) - result.solve.seconds;
+                rep.path = "late";
+                done = result.solve.converged;
+            } else {
+                rep.path = "late → safe";
+            }
+        } else {
+            rep.path = "safe";
+        }
+        if (!done) {
+            const ConeSolveOptions fo = mr.safe_finest_options();
+            const auto ts = Clock::now();
+            result = solve_cones(fine, backend, fo);
+            mr.record(L - 1, "safe", fo.solver.gammas, fo.solver.stage2, result.solve);
+            rep.levels[L - 1].postprocess_seconds = seconds_since(ts) - result.solve.seconds;
+            done = result.solve.converged;
+        }
+        // Every convex solve on the input mesh counts for the answer (a failed attempt too).
+        const auto& attempts = mr.finest_attempts();
+        for (auto it = attempts.rbegin(); it != attempts.rend(); ++it) prepend(result.solve, *it);
+    } catch (const std::exception& e) {
+        rep.notes.push_back(std::string("multires failed: ") + e.what());
+        done = false;
     }
-    const auto ts = Clock::now();
-    ConeResult result = solve_cones(fine, backend, fo);
-    lr.solve_seconds = result.solve.seconds;
-    lr.postprocess_seconds = seconds_since(ts) - result.solve.seconds;
-    lr.linear_solves = result.solve.linear_solves;
-    lr.converged = result.solve.converged;
-    lr.objective = result.solve.certificate.primal;
-    lr.gap = result.solve.certificate.gap;
-    rep.levels.push_back(lr);
-    if (!result.solve.converged && multires.fallback && have_state) {
-        rep.notes.push_back("the warm-started finest solve did not converge: solved directly instead");
+    if (!done && multires.fallback) {
         rep.fell_back = true;
-        result = solve_cones(fine, backend, options);
-        rep.direct_linear_solves = result.solve.linear_solves;
+        return direct("the warm-started solve did not converge: solved directly instead");
     }
     rep.total_seconds = seconds_since(t0);
     return result;
