@@ -99,9 +99,16 @@ int main(int argc, char** argv) {
 
         std::string steps;
         int max_steps = 0;
-        for (const auto& s : problems::newton_steps_per_stage(r)) {
-            steps += s.stage == 2 ? " + " : steps.empty() ? "" : " ";
-            steps += std::to_string(s.steps);
+        const auto per_stage = problems::newton_steps_per_stage(r);
+        for (size_t k = 0; k < per_stage.size(); ++k) {
+            const auto& s = per_stage[k];
+            // A Stage II attempt followed by more stages failed (the safeguard then added a γ).
+            const bool failed_attempt = s.stage == 2 && k + 1 < per_stage.size();
+            if (failed_attempt) steps += " (II: " + std::to_string(s.steps) + "✗)";
+            else {
+                steps += s.stage == 2 ? " + " : steps.empty() ? "" : " ";
+                steps += std::to_string(s.steps);
+            }
             if (s.stage == 1) max_steps = std::max(max_steps, s.steps);
         }
         // Each true source takes the nearest unclaimed cluster of its sign; the rest are extra.

@@ -98,13 +98,14 @@ public:
     }
 
     // Runs one stage to convergence; returns true if it converged.
-    bool run(Iterate& x, double gamma) {
+    bool run(Iterate& x, double gamma, int max_iterations, bool stop_on_cycle = false) {
         const int stage = gamma > 0 ? 1 : 2;
         if (stage == 1) {
             apply_regularized_control(x, gamma);
             if (p_.kernel) balance_kernel_mode(p_, x.phi, x.mu, gamma);
         }
         bool last_full_step = false;
+        ActiveSetHistory stage2_sets;  // Stage II: a set seen before means PDAS is cycling
         for (int it = 0;; ++it) {
             Evaluation e = evaluate(x, gamma);
             const ActiveSet active = ActiveSet::classify(e.prox_value, e.slope);
@@ -131,7 +132,12 @@ public:
             const bool converged =
                 res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
             previous_ = active;
-            if (converged || it >= opt_.max_iterations) {
+            // Stage II's step depends on the active set only, so meeting an earlier set again
+            // (not the last one: that is convergence) means it will cycle for ever. Only an
+            // attempt that can be retried stops there; otherwise the iteration runs to its cap.
+            const bool cycling = stop_on_cycle && stage == 2 && !converged && revisits(stage2_sets.sets(), active);
+            if (stage == 2) stage2_sets.record(active);
+            if (converged || cycling || it >= max_iterations) {
                 push(rec);
                 return converged;
             }
@@ -149,6 +155,12 @@ public:
     }
 
 private:
+    static bool revisits(const std::vector<ActiveSet>& earlier, const ActiveSet& set) {
+        for (size_t k = 0; k + 1 < earlier.size(); ++k)
+            if (set.changes_from(earlier[k]) == 0) return true;
+        return false;
+    }
+
     Iterate trial(const Iterate& x, const NewtonStep& s, double alpha, double gamma) const {
         Iterate y{x.u + alpha * s.du, x.phi + alpha * s.dphi, x.mu + alpha * s.dmu};
         if (gamma > 0) {
@@ -240,7 +252,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     NewtonLoop loop(problem, backend, options, result, t0);
     bool converged = true;
     double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
-    auto continue_to = [&](double gamma) {
+    auto continue_to = [&](double gamma, int max_iterations, bool stop_on_cycle = false) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
         // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
@@ -252,13 +264,40 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         }
         x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
         previous_gamma = gamma;
-        return loop.run(x, gamma);
+        return loop.run(x, gamma, max_iterations, stop_on_cycle);
     };
+    double last_gamma = 0.0;
     for (double gamma : options.gammas) {
         if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
-        converged = continue_to(gamma) && converged;
+        converged = continue_to(gamma, options.max_iterations) && converged;
+        last_gamma = gamma;
     }
-    if (options.stage2) converged = continue_to(0.0);
+    if (options.stage2) {
+        // Stage II is the primal–dual active-set method, which converges only from close enough
+        // (it cycles otherwise: K is not an M-matrix). If the schedule ended too early for this
+        // problem — on a finer mesh, the same γ regularises less (nodal weights) or more (density
+        // weights) — a capped attempt fails; return to the schedule's last iterate and continue it
+        // by another factor of 10, then try again. The last attempt runs uncapped.
+        int extensions = last_gamma > 0 ? options.max_schedule_extensions : 0;
+        for (;; --extensions) {
+            const Iterate stage1_end = x;
+            const double stage1_gamma = previous_gamma;
+            const int cap = extensions > 0 ? options.stage2_attempt_iterations : options.max_iterations;
+            if (continue_to(0.0, cap, extensions > 0)) {
+                converged = true;  // the exact conditions hold, whatever Stage I's last γ did
+                break;
+            }
+            if (extensions == 0) {
+                converged = false;
+                break;
+            }
+            x = stage1_end;
+            previous_gamma = stage1_gamma;
+            last_gamma /= 10.0;
+            ++result.schedule_extensions;
+            converged = continue_to(last_gamma, options.max_iterations) && converged;
+        }
+    }
     result.converged = converged;
     // Return a μ inside dom R: round-off can leave an index a few ulps outside its bounds
     // (at a grounded index μ is set by the state equation).

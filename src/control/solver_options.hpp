@@ -27,6 +27,11 @@ struct SolverOptions {
     std::vector<double> gammas = geometric_schedule(10);
     bool stage2 = true;            // run the exact Stage II after the schedule
     int max_iterations = 100;      // per stage and γ
+    // Stage II safeguard: an attempt capped at stage2_attempt_iterations that does not converge
+    // sends the solve back to the schedule's last iterate, one more γ (÷10) is run, and Stage II
+    // is tried again — at most max_schedule_extensions times (0: plain Stage II).
+    int stage2_attempt_iterations = 8;
+    int max_schedule_extensions = 6;
     double tolerance = 1e-13;      // on residual ∞-norms, relative to the data scale ‖f‖∞
     bool line_search = true;       // Stage I: Armijo backtracking on the regularised pre-dual Θ_γ
     std::function<void(const IterationRecord&)> monitor;  // called for every iteration
@@ -39,6 +44,7 @@ struct SolveResult {
     std::vector<IterationRecord> history;
     Certificate certificate;
     int linear_solves = 0;
+    int schedule_extensions = 0;  // γ added after the schedule by the Stage II safeguard
     double seconds = 0;
     double solve_seconds = 0;  // part of `seconds` spent in the backend
     bool converged = false;
