@@ -67,14 +67,19 @@ int main(int argc, char** argv) {
     cli.add_flag("--stage2-only", o.stage2_only, "skip the Moreau–Yosida continuation (to measure what it buys)");
     cli.add_flag("--multires", o.multires, "start the continuation on decimated copies of the mesh (§6.3; same optimum)");
     cli.add_option("--multires-levels", o.multires_levels, "meshes in the --multires hierarchy, the input included")->check(CLI::Range(1, 10))->capture_default_str();
-    cli.add_option("-b,--backend", o.backend, "linear solver: " + join(control::backend_names()))
-        ->check(CLI::IsMember(control::backend_names()))
+    std::vector<std::string> backends = control::backend_names();
+    backends.insert(backends.begin(), "auto");
+    cli.add_option("-b,--backend", o.backend,
+                   "linear solver: " + join(backends) + " (auto: cholmod, or eigen for --no-distortion-mask and l1-foil)")
+        ->check(CLI::IsMember(backends))
         ->capture_default_str();
     cli.add_option("-o,--output", o.output_prefix, "write PREFIX.h5 .xdmf .msh .cones.txt and pictures");
     cli.add_option("--cone-weight", o.cone_weight_file, "file: per-vertex cost w_R of a cone (§8.1)");
     cli.add_option("--distortion-weight", o.distortion_weight_file, "file: per-vertex weight w_E of the distortion");
     cli.add_flag("--feature-size-weights", o.feature_size_weights, "w_E = r, w_R = 1/r from the local feature size (§8.1)");
     cli.add_option("--no-cone-mask", o.no_cone_file, "file: per-vertex 0/1, 1 = no cone allowed here (complement of U_R)");
+    cli.add_option("--no-distortion-mask", o.no_distortion_file,
+                   "file: per-vertex 0/1, 1 = distortion not measured here (complement of U_E)");
     cli.add_option("--free-cones", o.free_cones, "vertex indices of prescribed cones with free angles (§8.1)")->delimiter(',');
     cli.add_option("--free-cones-file", o.free_cones_file, "file with vertex indices of free cones");
     auto* bounds = cli.add_option_function<std::vector<double>>(

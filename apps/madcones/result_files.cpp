@@ -36,6 +36,7 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"cone_weight_file", o.cone_weight_file},
         {"distortion_weight_file", o.distortion_weight_file},
         {"no_cone_mask_file", o.no_cone_file},
+        {"no_distortion_mask_file", o.no_distortion_file},
         {"free_cones_file", o.free_cones_file},
         {"one_based_output", I(o.one_based)},
         {"energy_normalisation", std::string("unit total area")},

@@ -33,6 +33,7 @@ problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometr
     if (!o.cone_weight_file.empty()) s.cone_weight = io::read_vertex_values(o.cone_weight_file, n);
     if (!o.distortion_weight_file.empty()) s.distortion_weight = io::read_vertex_values(o.distortion_weight_file, n);
     if (!o.no_cone_file.empty()) s.no_cone = io::read_vertex_mask(o.no_cone_file, n);
+    if (!o.no_distortion_file.empty()) s.no_distortion = io::read_vertex_mask(o.no_distortion_file, n);
     const int base = o.one_based ? 1 : 0;
     for (int v : o.free_cones) {
         if (v - base < 0 || v - base >= n)
@@ -127,14 +128,15 @@ int run(const RunOptions& o) {
     fem::MeshGeometry geo(mesh, top);
 
     auto problem = problems::make_cone_problem(o.variant, geo, settings_from(o, geo));
-    auto backend = control::make_backend(o.backend);
+    const std::string backend_name = control::resolve_backend(o.backend, problem->control_problem());
+    auto backend = control::make_backend(backend_name);
     problems::ConeSolveOptions opt;
     opt.solver.gammas = o.stage2_only ? std::vector<double>{} : control::SolverOptions::geometric_schedule(o.steps);
     opt.cone_tolerance = o.cone_tolerance;
     opt.reoptimize = o.reoptimize;
     if (!o.quiet) {
         std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, λ = %g, backend %s\n", o.input.c_str(),
-                     mesh.num_vertices(), problem->variant().c_str(), o.lambda, o.backend.c_str());
+                     mesh.num_vertices(), problem->variant().c_str(), o.lambda, backend_name.c_str());
         opt.solver.monitor = print_progress;
     }
     problems::MultiresReport multires_report;

@@ -11,7 +11,7 @@ struct RunOptions {
     std::string input;
     std::string output_prefix;  // empty: no files
     std::string variant = "auto";
-    std::string backend = "cholmod";
+    std::string backend = "auto";  // auto: cholmod, or eigen where the problem needs it
     double lambda = 0.5;
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
@@ -19,7 +19,7 @@ struct RunOptions {
     double cone_tolerance = 1e-12;
     bool reoptimize = true;
     bool allow_cones = true;
-    std::string cone_weight_file, distortion_weight_file, no_cone_file, free_cones_file;
+    std::string cone_weight_file, distortion_weight_file, no_cone_file, no_distortion_file, free_cones_file;
     std::vector<int> free_cones;
     bool feature_size_weights = false;
     double feature_size_epsilon = 1.0;

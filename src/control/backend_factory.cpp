@@ -19,6 +19,11 @@ std::vector<std::string> backend_names() {
 #endif
 }
 
+std::string resolve_backend(const std::string& name, const ControlProblem& problem) {
+    if (name != "auto") return name;
+    return problem.needs_unreduced_backend() ? "eigen" : "cholmod";
+}
+
 std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name) {
     if (name == "cholmod") return std::make_unique<CholmodBackend>();
     if (name == "eigen") return std::make_unique<EigenUnreducedBackend>();

@@ -46,10 +46,17 @@ Certificate certify(const ControlProblem& p, const Vector& u, const Vector& phi_
     Certificate c;
     c.primal = 0.5 * e.dot(p.W.cwiseProduct(e)) + R.total_value(mu_c);
     const Vector g = p.f - p.A * p.target();
-    c.dual = g.dot(phi) - 0.5 * At_phi.dot(p.W.cwiseInverse().cwiseProduct(At_phi)) - R.total_conjugate(psi);
+    // Masked indices (W_i = 0): the dual is finite only on (Aᵀφ)_i = 0, a linear constraint
+    // whose residual r_adjoint,i is reported in adjoint_residual; the dual value is that of the
+    // constraint's W > 0 part, and the gap identity gains the term −Σ_masked e_i r_adjoint,i.
+    const Vector W_pinv = p.W_pseudo_inverse();
+    c.dual = g.dot(phi) - 0.5 * At_phi.dot(W_pinv.cwiseProduct(At_phi)) - R.total_conjugate(psi);
     c.gap_naive = c.primal - c.dual;
     c.fenchel_young = R.fenchel_young_gap(mu_c, psi);
-    c.gap = c.fenchel_young + r_state.dot(phi) + 0.5 * r_adjoint.dot(p.W.cwiseInverse().cwiseProduct(r_adjoint));
+    double masked = 0.0;
+    for (int i = 0; i < n; ++i)
+        if (p.W[i] == 0.0) masked -= e[i] * r_adjoint[i];
+    c.gap = c.fenchel_young + r_state.dot(phi) + 0.5 * r_adjoint.dot(W_pinv.cwiseProduct(r_adjoint)) + masked;
     c.state_residual = r_state.lpNorm<Eigen::Infinity>();
     c.adjoint_residual = r_adjoint.lpNorm<Eigen::Infinity>();
     c.control_residual = prox_residual.lpNorm<Eigen::Infinity>();

@@ -8,7 +8,8 @@ void ControlProblem::check() const {
     const int n = size();
     if (A.rows() != n || A.cols() != n) throw std::invalid_argument("control problem: A must be n×n with n = |f|");
     if (W.size() != n) throw std::invalid_argument("control problem: W has the wrong length");
-    if (!(W.array() > 0.0).all()) throw std::invalid_argument("control problem: W must be positive");
+    if (!(W.array() >= 0.0).all() || !(W.array() > 0.0).any())
+        throw std::invalid_argument("control problem: W must be non-negative and not all zero");
     if (y_target.size() && y_target.size() != n) throw std::invalid_argument("control problem: y_d has the wrong length");
     if (has_control_operator() && B.rows() != n) throw std::invalid_argument("control problem: B must have n rows");
     if (!regularizer || regularizer->size() != num_controls())
@@ -31,6 +32,19 @@ void ControlProblem::check() const {
                                         " but the regularizer allows only [" + std::to_string(lo) + ", " +
                                         std::to_string(hi) + "]");
     }
+}
+
+Vector ControlProblem::W_pseudo_inverse() const {
+    Vector w(W.size());
+    for (int i = 0; i < W.size(); ++i) w[i] = W[i] > 0 ? 1.0 / W[i] : 0.0;
+    return w;
+}
+
+Vector ControlProblem::state_from_adjoint(const Vector& phi, const Vector& u) const {
+    const Vector Atphi = A.transpose() * phi, yd = target();
+    Vector out(size());
+    for (int i = 0; i < size(); ++i) out[i] = W[i] > 0 ? yd[i] + Atphi[i] / W[i] : (u.size() ? u[i] : yd[i]);
+    return out;
 }
 
 std::pair<double, double> ControlProblem::kernel_balance_range() const {

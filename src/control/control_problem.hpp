@@ -33,7 +33,10 @@ struct ControlProblem {
     // a general B (e.g. a function-valued control through a mass matrix, the naive L¹
     // discretisation of Fig. 8) needs the unreduced backend.
     SparseMatrix B;
-    Vector W;         // diagonal, > 0
+    // Diagonal, ≥ 0 and not all zero. A zero W_i takes u_i out of the tracking term (a
+    // distortion mask): the pre-dual then has the equality constraint (Aᵀφ)_i = 0, which only
+    // the unreduced backend can represent (needs_unreduced_backend()).
+    Vector W;
     Vector f;
     Vector y_target;  // y_d; empty means zero
     std::optional<Vector> kernel;  // z > 0 with A z = 0 and Aᵀ z = 0, if A is singular
@@ -46,6 +49,14 @@ struct ControlProblem {
 
     int size() const { return static_cast<int>(f.size()); }
     bool has_control_operator() const { return B.size() != 0; }
+    bool has_zero_weights() const { return W.size() && (W.array() == 0.0).any(); }
+    // The reduced SPD systems K = A W⁻¹ Aᵀ exist only for B = I and W > 0.
+    bool needs_unreduced_backend() const { return has_control_operator() || has_zero_weights(); }
+    // W⁻¹ where W > 0 and 0 where W = 0 (the masked indices carry no tracking term).
+    Vector W_pseudo_inverse() const;
+    // The state on the adjoint equation's solution set, u = y_d + W⁻¹Aᵀφ, where W > 0; at
+    // masked indices u is a free unknown and keeps the value of `u`.
+    Vector state_from_adjoint(const Vector& phi, const Vector& u) const;
     int num_controls() const { return has_control_operator() ? static_cast<int>(B.cols()) : size(); }
     Vector apply_B(const Vector& mu) const { return has_control_operator() ? Vector(B * mu) : mu; }
     Vector apply_Bt(const Vector& phi) const { return has_control_operator() ? Vector(B.transpose() * phi) : phi; }

@@ -7,6 +7,10 @@ namespace madcones::control {
 ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) {
     if (problem.has_control_operator())
         throw std::invalid_argument("a control operator B ≠ I needs the unreduced backend (--backend eigen)");
+    if (problem.has_zero_weights())
+        throw std::invalid_argument(
+            "zero tracking weights (a distortion mask) need the unreduced backend (--backend eigen): the reduced "
+            "system A W⁻¹ Aᵀ does not exist");
     W_inv_ = problem.W.cwiseInverse();
     const SparseMatrix At = problem.A.transpose();
     K_ = (problem.A * W_inv_.asDiagonal() * At).pruned(0.0, 0.0);

@@ -36,7 +36,7 @@ public:
     NewtonLoop(const ControlProblem& p, LinearSolverBackend& backend, const SolverOptions& opt, SolveResult& result,
                Clock::time_point t0)
         : p_(p), R_(*p.regularizer), backend_(backend), opt_(opt), result_(result), t0_(t0), target_(p.target()),
-          g_(p.f - p.A * target_) {
+          g_(p.f - p.A * target_), W_pinv_(p.W_pseudo_inverse()) {
         scale_ = std::max(p.f.lpNorm<Eigen::Infinity>(), (p.W.cwiseProduct(target_)).lpNorm<Eigen::Infinity>());
         if (!(scale_ > 0)) scale_ = 1.0;
     }
@@ -155,6 +155,14 @@ public:
     }
 
 private:
+    // Off the subspace (Aᵀφ)_i = 0 at masked indices (after a warm-start shift of φ) Θ_γ is not
+    // the pre-dual; a full Newton step satisfies these linear equations exactly.
+    bool violates_mask_constraint(const Evaluation& e) const {
+        for (int i = 0; i < p_.size(); ++i)
+            if (p_.W[i] == 0.0 && std::abs(e.r_adjoint[i]) > opt_.tolerance * scale_) return true;
+        return false;
+    }
+
     static bool revisits(const std::vector<ActiveSet>& earlier, const ActiveSet& set) {
         for (size_t k = 0; k + 1 < earlier.size(); ++k)
             if (set.changes_from(earlier[k]) == 0) return true;
@@ -175,7 +183,9 @@ private:
     // the state residual and the Newton matrix is its (generalised) Hessian, so the Newton
     // direction is a descent direction and Armijo backtracking on Θ_γ globalises Stage I.
     double stage1_objective(const Iterate& x, double gamma) const {
-        const Vector v = p_.W.cwiseInverse().cwiseProduct(p_.A.transpose() * x.phi);
+        // Masked indices (W_i = 0) contribute nothing: there (Aᵀφ)_i = 0 is a constraint that
+        // Newton steps keep once it holds (take_step restores it first).
+        const Vector v = W_pinv_.cwiseProduct(p_.A.transpose() * x.phi);
         const Vector psi = p_.apply_Bt(x.phi);
         double conj = 0.0;
         for (int i = 0; i < p_.num_controls(); ++i)
@@ -186,7 +196,7 @@ private:
     // Stage I: Armijo backtracking on Θ_γ. Stage II: full primal–dual active-set steps (the
     // paper's observation, §5.3: after the regularising sequence they are always sufficient).
     double take_step(Iterate& x, const NewtonStep& s, const Evaluation& e, double gamma) const {
-        if (gamma == 0 || !opt_.line_search) {
+        if (gamma == 0 || !opt_.line_search || violates_mask_constraint(e)) {
             x = trial(x, s, 1.0, gamma);
             return 1.0;
         }
@@ -229,7 +239,7 @@ private:
     const SolverOptions& opt_;
     SolveResult& result_;
     Clock::time_point t0_;
-    Vector target_, g_;
+    Vector target_, g_, W_pinv_;
     double scale_ = 1.0;
 };
 
@@ -248,7 +258,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     Iterate x{init(initial.u, n), init(initial.phi, n), init(initial.mu, m)};
     // Start on the adjoint equation's solution set, u = y_d + W⁻¹Aᵀφ: Stage I then moves along
     // it (the equation is linear, Newton steps keep it) and Θ_γ is the right merit function.
-    x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
+    x.u = problem.state_from_adjoint(x.phi, x.u);
     NewtonLoop loop(problem, backend, options, result, t0);
     bool converged = true;
     double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
@@ -262,7 +272,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         if (!problem.has_control_operator()) {
             for (int j = 0; j < m; ++j) x.phi[j] += (gamma - previous_gamma) * problem.my_weight(j) * x.mu[j];
         }
-        x.u = problem.target() + problem.W.cwiseInverse().cwiseProduct(problem.A.transpose() * x.phi);
+        x.u = problem.state_from_adjoint(x.phi, x.u);
         previous_gamma = gamma;
         return loop.run(x, gamma, max_iterations, stop_on_cycle);
     };

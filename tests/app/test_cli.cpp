@@ -107,6 +107,28 @@ TEST_CASE("one-based output shifts the cone file's indices by one", "[app]") {
     CHECK(first_cone((dir / "cow1.cones.txt").string()) == first_cone((dir / "cow0.cones.txt").string()) + 1);
 }
 
+TEST_CASE("the no-distortion mask is solved with the unreduced backend, chosen automatically", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_mask");
+    const fs::path mask = dir / "nodist.txt";
+    {
+        // lion-head's first 2000 vertices, boundary or not: fine for the Dirichlet variant.
+        std::ofstream m(mask);
+        for (int i = 0; i < 8356; ++i) m << (i < 2000 ? "1" : "0") << "\n";
+    }
+    const Run r = run(mesh("lion-head.off") + " --no-distortion-mask " + mask.string() + " --json -q");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    const auto last = r.out.substr(r.out.rfind('{'));
+    CHECK(last.find("\"backend\": \"eigen\"") != std::string::npos);
+    // An explicit reduced backend is refused with the reason.
+    const fs::path out = dir / "out";
+    fs::create_directories(out);
+    const std::string o = " --output " + (out / "r").string();
+    expect_refusal(mesh("lion-head.off") + " --no-distortion-mask " + mask.string() + " --backend cholmod" + o,
+                   "--backend eigen", out);
+    fs::remove(mask);
+}
+
 TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[app]") {
     const fs::path dir = fresh_dir("madcones_cli_bad");
     const std::string out = " --output " + (dir / "r").string();

@@ -8,7 +8,11 @@
 #include <memory>
 #include <random>
 
+#include "control/backend_factory.hpp"
 #include "control/certificate.hpp"
+#include "control/cholmod_backend.hpp"
+#include "control/eigen_backend.hpp"
+#include "control/semismooth_newton.hpp"
 #include "test_problems.hpp"
 
 using namespace madcones::control;
@@ -191,7 +195,7 @@ TEST_CASE("ControlProblem::check rejects inconsistent problems", "[control][cert
     const ControlProblem good = make_problem(d.A, d.W, d.f, d.y_d, R);
     REQUIRE_NOTHROW(good.check());
     ControlProblem p = good;
-    p.W[2] = 0.0;
+    p.W[2] = -1e-3;  // zeros are allowed (masks), negative weights are not
     CHECK_THROWS_AS(p.check(), std::invalid_argument);
     p = good;
     p.y_target = Vector::Zero(5);
@@ -209,4 +213,50 @@ TEST_CASE("ControlProblem::check rejects inconsistent problems", "[control][cert
     p.y_target = Vector();  // empty target means zero
     CHECK_NOTHROW(p.check());
     CHECK(p.target().isZero());
+}
+
+TEST_CASE("zero tracking weights: the unreduced backend solves and certifies, the ε → 0 limit agrees",
+          "[control][certificate][mask]") {
+    // W_i = 0 at every fifth index (a distortion mask): the pre-dual gains (Aᵀφ)_i = 0 there.
+    const bool ring = GENERATE(false, true);
+    SpdData d = spd_data(7, 40);
+    ControlProblem p = make_problem(d.A, d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(0.3, d.weights));
+    if (ring) {
+        p.A = ring_laplacian(Vector::Ones(40));
+        p.f.array() -= p.f.mean() - 0.2;  // a kernel problem with a non-trivial balance
+        p.kernel = Vector::Ones(40);
+    }
+    for (int i = 0; i < 40; i += 5) p.W[i] = 0.0;
+    INFO((ring ? "ring (kernel)" : "Dirichlet"));
+    REQUIRE(p.has_zero_weights());
+    CHECK(resolve_backend("auto", p) == "eigen");
+    CholmodBackend cholmod;
+    CHECK_THROWS_WITH(solve(p, cholmod), Catch::Contains("--backend eigen"));
+
+    EigenUnreducedBackend eigen;
+    const SolveResult r = solve(p, eigen);
+    REQUIRE(r.converged);
+    CHECK(std::abs(r.certificate.gap) <= 1e-9 * std::abs(r.certificate.primal));
+    CHECK(r.certificate.kkt_residual() <= 1e-10);
+    // The masked rows of the adjoint equation are the constraints (Aᵀφ)_i = 0.
+    const Vector At_phi = p.A.transpose() * r.phi;
+    for (int i = 0; i < 40; i += 5) CHECK(std::abs(At_phi[i]) <= 1e-10);
+    CHECK(objective(p, r.u, r.mu) == Approx(r.certificate.primal).epsilon(1e-12));
+
+    double last_excess = INFINITY;
+    for (double eps : {1e-3, 1e-5, 1e-7}) {
+        ControlProblem q = p;
+        for (int i = 0; i < 40; i += 5) q.W[i] = eps;
+        CholmodBackend b;
+        const SolveResult s = solve(q, b);
+        REQUIRE(s.converged);
+        const double excess = s.certificate.primal - r.certificate.primal;
+        INFO("ε = " << eps << ": excess " << excess);
+        CHECK(excess >= -1e-12);
+        CHECK(excess < 0.05 * last_excess);
+        last_excess = excess;
+    }
+    // All weights zero is not a problem.
+    p.W.setZero();
+    CHECK_THROWS_WITH(p.check(), Catch::Contains("not all zero"));
 }

@@ -18,10 +18,13 @@ ConeProblem::ConeProblem(const fem::MeshGeometry& geometry, ConeSettings setting
     check_length(settings_.distortion_weight, "distortion weight");
     check_length(settings_.cone_weight, "cone weight");
     check_length(settings_.no_cone, "no-cone mask");
+    check_length(settings_.no_distortion, "no-distortion mask");
     if (settings_.distortion_weight.size() && !(settings_.distortion_weight.array() >= 0).all())
         throw std::invalid_argument("distortion weights must be non-negative");
     if (settings_.cone_weight.size() && !(settings_.cone_weight.array() >= 0).all())
         throw std::invalid_argument("cone weights must be non-negative");
+    if (!(distortion_weight().array() > 0).any())
+        throw std::invalid_argument("the distortion is measured nowhere (every distortion weight is zero or masked)");
     for (int v : settings_.free_cones)
         if (v < 0 || v >= n) throw std::invalid_argument("free cone vertex " + std::to_string(v) + " is out of range");
     if (!(settings_.lambda > 0) || !std::isfinite(settings_.lambda)) throw std::invalid_argument("λ must be positive and finite");
@@ -30,8 +33,11 @@ ConeProblem::ConeProblem(const fem::MeshGeometry& geometry, ConeSettings setting
 }
 
 fem::Vector ConeProblem::distortion_weight() const {
-    return settings_.distortion_weight.size() ? settings_.distortion_weight
-                                              : fem::Vector::Ones(geometry_.mesh().num_vertices());
+    fem::Vector w = settings_.distortion_weight.size() ? settings_.distortion_weight
+                                                       : fem::Vector::Ones(geometry_.mesh().num_vertices());
+    for (size_t v = 0; v < settings_.no_distortion.size(); ++v)
+        if (settings_.no_distortion[v]) w[static_cast<int>(v)] = 0.0;
+    return w;
 }
 
 fem::Vector ConeProblem::cone_weight() const {

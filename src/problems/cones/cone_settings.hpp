@@ -17,6 +17,9 @@ struct ConeSettings {
     fem::Vector cone_weight;
     // Vertices where no cone may be placed (complement of U_R); empty: none.
     std::vector<char> no_cone;
+    // Vertices whose distortion is not measured (complement of U_E): w_E = 0 there. The
+    // problem then needs the unreduced backend (control::resolve_backend picks it).
+    std::vector<char> no_distortion;
     // Prescribed cone sites whose angles are optimised at no cost (§8.1 "free cones").
     std::vector<int> free_cones;
     // Bounds on every cone angle (§8.2), e.g. [0, ∞) for positive cones only.

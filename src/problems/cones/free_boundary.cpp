@@ -23,8 +23,24 @@ FreeBoundaryConeProblem::FreeBoundaryConeProblem(const fem::MeshGeometry& geomet
         nb += top.is_boundary_vertex(v);
     }
     set_sites(vertices, kinds);
+    const fem::Vector w_E = distortion_weight();
+    // A boundary vertex outside U_E would leave the scale factor near a free boundary to a
+    // Cauchy problem for the Laplacian (u and its normal derivative continued from the measured
+    // region): unique but unstable, and the discrete Newton systems become singular to round-off
+    // (measured on mushroom.off: Stage II stalls with |F| ≈ 4e-6 and u ≈ 1e10).
+    int masked_boundary = 0, example = -1;
+    for (int v = 0; v < n; ++v)
+        if (top.is_boundary_vertex(v) && w_E[v] == 0.0) {
+            ++masked_boundary;
+            if (example < 0) example = v;
+        }
+    if (masked_boundary)
+        throw std::invalid_argument(
+            "the distortion is not measured at " + std::to_string(masked_boundary) + " boundary vertices (e.g. vertex " +
+            std::to_string(example) + "): with a free boundary the problem is then ill-posed; keep the boundary in U_E "
+            "(distortion weight > 0) or use the dirichlet variant");
     problem_.A = geometry.cotan_laplacian();
-    problem_.W = geometry.lumped_mass().cwiseProduct(distortion_weight());
+    problem_.W = geometry.lumped_mass().cwiseProduct(w_E);
     problem_.f = geometry.angle_defect() + geometry.geodesic_curvature();
     problem_.kernel = fem::Vector::Ones(n);
     problem_.regularizer = site_regularizer(std::vector<Term>(nb, boundary_term));

@@ -144,10 +144,16 @@ ConeSettings coarsen_settings(const ConeSettings& finer, const MeshLevel& coarse
     };
     s.distortion_weight = pick(finer.distortion_weight);
     s.cone_weight = pick(finer.cone_weight);
-    if (!finer.no_cone.empty()) {
-        s.no_cone.assign(n, 0);
-        for (int v = 0; v < n; ++v) s.no_cone[v] = finer.no_cone[near[v]];
-    }
+    auto pick_mask = [&](const std::vector<char>& m) {
+        std::vector<char> out;
+        if (!m.empty()) {
+            out.assign(n, 0);
+            for (int v = 0; v < n; ++v) out[v] = m[near[v]];
+        }
+        return out;
+    };
+    s.no_cone = pick_mask(finer.no_cone);
+    s.no_distortion = pick_mask(finer.no_distortion);
     s.free_cones.clear();
     for (int v : finer.free_cones) {
         const int c = coarse.nearest_coarser_of_finer[v];

@@ -7,7 +7,7 @@ namespace madcones::problems {
 NaiveL1FunctionCones::NaiveL1FunctionCones(const fem::MeshGeometry& g, ConeSettings settings)
     : ConeProblem(g, std::move(settings)) {
     if (!g.topology().is_closed()) throw std::invalid_argument("the L¹ foil is implemented for closed surfaces");
-    if (settings_.distortion_weight.size() || settings_.cone_weight.size() || !settings_.no_cone.empty() ||
+    if (settings_.distortion_weight.size() || settings_.cone_weight.size() || !settings_.no_cone.empty() || !settings_.no_distortion.empty() ||
         !settings_.free_cones.empty() || !settings_.allow_cones)
         throw std::invalid_argument("the L¹ foil takes λ (and angle bounds) only");
     const auto& mesh = g.mesh();
