@@ -8,6 +8,7 @@ add_library(control
   kernel_mode.cpp
   reduced_system.cpp
   cholmod_backend.cpp
+  lowrank_backend.cpp
   eigen_backend.cpp
   petsc_session.cpp
   petsc_backend.cpp

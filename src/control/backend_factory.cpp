@@ -4,6 +4,7 @@
 
 #include "control/cholmod_backend.hpp"
 #include "control/eigen_backend.hpp"
+#include "control/lowrank_backend.hpp"
 #if __has_include("control/petsc_backend.hpp")
 #include "control/petsc_backend.hpp"
 #define MADCONES_HAVE_PETSC_BACKEND 1
@@ -13,9 +14,9 @@ namespace madcones::control {
 
 std::vector<std::string> backend_names() {
 #ifdef MADCONES_HAVE_PETSC_BACKEND
-    return {"cholmod", "eigen", "petsc"};
+    return {"cholmod", "lowrank", "eigen", "petsc"};
 #else
-    return {"cholmod", "eigen"};
+    return {"cholmod", "lowrank", "eigen"};
 #endif
 }
 
@@ -27,6 +28,7 @@ std::string resolve_backend(const std::string& name, const ControlProblem& probl
 std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name) {
     if (name == "cholmod") return std::make_unique<CholmodBackend>();
     if (name == "eigen") return std::make_unique<EigenUnreducedBackend>();
+    if (name == "lowrank") return std::make_unique<LowRankBackend>();
 #ifdef MADCONES_HAVE_PETSC_BACKEND
     if (name == "petsc") return std::make_unique<PetscBackend>();
 #endif

@@ -4,6 +4,7 @@ add_executable(test_control
   test_regularizer.cpp
   test_active_set.cpp
   test_certificate.cpp
+  test_lowrank_backend.cpp
   test_kernel.cpp
   test_continuation.cpp
   test_bounds.cpp

@@ -27,15 +27,18 @@ TEST_CASE("NOTES §4 reference objectives, energies, cone counts and total angle
         {"lion-head.off", 0.5, 1.8867302903, 1.2407172299, 2, 0.41126},
         {"mushroom.off", 0.1, 0.44115821123, 0.1160366693, 13, 1.03489},
     };
+    // The default backend and the one-factorisation backend (K⁻¹ = L⁻¹ M L⁻¹) must both reproduce them.
+    const std::string backend_name = GENERATE(std::string("cholmod"), std::string("lowrank"));
     for (const Row& row : rows) {
-        INFO(row.mesh);
+        INFO(row.mesh << ", backend " << backend_name);
         auto m = test::load_cgal(row.mesh);
         problems::ConeSettings s;
         s.lambda = row.lambda;
         auto problem = problems::make_cone_problem("auto", *m->geometry, s);
-        control::CholmodBackend backend;
-        const auto r = problems::solve_cones(*problem, backend);
+        auto backend = control::make_backend(backend_name);
+        const auto r = problems::solve_cones(*problem, *backend);
         REQUIRE(r.solve.converged);
+        CHECK(r.solve.backend == backend_name);
         CHECK(r.objective() == Approx(row.objective).epsilon(5e-9));
         CHECK(r.raw.energy == Approx(row.energy).epsilon(5e-9));
         CHECK(static_cast<int>(r.raw.cones.size()) == row.cones);

@@ -1,0 +1,171 @@
+#include "control/lowrank_backend.hpp"
+
+#include <Eigen/Dense>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace madcones::control {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+void LowRankBackend::setup(const ControlProblem& problem) {
+    problem_ = &problem;
+    reduced_ = std::make_unique<ReducedSystem>(problem);  // refuses B ≠ I and zero weights
+    const SparseMatrix& A = problem.A;
+    if ((A - SparseMatrix(A.transpose())).cwiseAbs().sum() > 1e-12 * A.cwiseAbs().sum())
+        throw std::invalid_argument("lowrank backend: the state operator A must be symmetric (K⁻¹ = A⁻¹ W A⁻¹)");
+    SparseMatrix factor_matrix = A;
+    z_.resize(0);
+    ground_ = -1;
+    if (problem.kernel) {
+        // A singular with kernel z: ground index 0 (its equation follows from the others on z⊥).
+        z_ = *problem.kernel;
+        Wz_ = problem.W.cwiseProduct(z_);
+        zWz_ = z_.dot(Wz_);
+        ground_ = 0;
+        for (int c = 0; c < factor_matrix.outerSize(); ++c)
+            for (SparseMatrix::InnerIterator it(factor_matrix, c); it; ++it)
+                if (it.row() == ground_ || it.col() == ground_) it.valueRef() = it.row() == it.col() ? 1.0 : 0.0;
+    }
+    a_factor_.compute(factor_matrix);
+    if (a_factor_.info() != Eigen::Success)
+        throw std::runtime_error("lowrank backend: the Cholesky factorisation of A failed (A not positive definite?)");
+    k_analysed_ = false;
+    columns_.clear();
+    const double bytes = 8.0 * std::max(1, problem.size());
+    max_columns_ = static_cast<size_t>(options_.cache_megabytes * 1048576.0 / bytes);
+    bordered_steps_ = factorized_steps_ = columns_computed_ = 0;
+    column_seconds_ = 0;
+    factor_seconds_ = -1;
+}
+
+Vector LowRankBackend::apply_A_inverse(const Vector& y) const {
+    if (ground_ < 0) return a_factor_.solve(y);
+    Vector rhs = y;
+    rhs[ground_] = 0.0;
+    Vector x = a_factor_.solve(rhs);
+    x -= (Wz_.dot(x) / zWz_) * z_;  // W-orthogonal to z, so that W x ∈ z⊥ = range(A)
+    return x;
+}
+
+Vector LowRankBackend::apply_G(const Vector& y) const {
+    return apply_A_inverse(problem_->W.cwiseProduct(apply_A_inverse(y)));
+}
+
+const Vector& LowRankBackend::column(int i) {
+    auto it = columns_.find(i);
+    if (it != columns_.end()) return it->second;
+    const auto t0 = Clock::now();
+    Vector e = Vector::Zero(problem_->size());
+    e[i] = 1.0;
+    Vector g = apply_G(e);
+    const double t = seconds_since(t0);
+    column_seconds_ = columns_computed_ == 0 ? t : 0.8 * column_seconds_ + 0.2 * t;
+    ++columns_computed_;
+    return columns_.emplace(i, std::move(g)).first->second;
+}
+
+NewtonStep LowRankBackend::solve_factorized(const NewtonSystem& system) {
+    const auto t0 = Clock::now();
+    auto reduced = reduced_->reduce(system);
+    if (!k_analysed_) {
+        k_factor_.analyzePattern(reduced_->pattern());
+        if (k_factor_.info() != Eigen::Success) throw std::runtime_error("lowrank backend: symbolic analysis of K failed");
+        k_analysed_ = true;
+    }
+    k_factor_.factorize(reduced.matrix);
+    if (k_factor_.info() != Eigen::Success)
+        throw std::runtime_error("lowrank backend: the reduced Newton matrix is not positive definite");
+    const Vector dphi = k_factor_.solve(reduced.rhs);
+    const double t = seconds_since(t0);
+    factor_seconds_ = factor_seconds_ < 0 ? t : 0.5 * factor_seconds_ + 0.5 * t;
+    ++factorized_steps_;
+    return reduced_->recover(system, dphi);
+}
+
+NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
+    const ControlProblem& p = *problem_;
+    const int n = p.size();
+    // The reduced system's right-hand side and sets (reduced_system.hpp).
+    const Vector t = -s.r_state - p.A * (p.W.cwiseInverse().cwiseProduct(s.r_adjoint));
+    std::vector<int> S, X;
+    Vector r(n), fixed = Vector::Zero(n), D = Vector::Zero(n);
+    for (int i = 0; i < n; ++i) {
+        if (s.a[i] == 0.0) {
+            if (!(s.b[i] > 0.0)) throw std::logic_error("lowrank backend: fixed index needs b > 0");
+            X.push_back(i);
+            fixed[i] = s.r_control[i] / s.b[i];
+            r[i] = 0.0;  // the row of a fixed index is free (its multiplier λ_i)
+        } else {
+            r[i] = t[i] + s.r_control[i] / s.a[i];
+            D[i] = s.b[i] / s.a[i];
+            if (D[i] != 0.0) S.push_back(i);
+        }
+    }
+    const int nS = static_cast<int>(S.size()), nX = static_cast<int>(X.size());
+    const int nT = nS + nX, kernel = z_.size() ? 1 : 0;
+    int new_columns = 0;
+    for (int i : S) new_columns += !columns_.count(i);
+    for (int i : X) new_columns += !columns_.count(i);
+    // Cost model, from measured times: a bordered step computes its new columns, applies G to r
+    // and factors a dense (|T|+1)² matrix; the alternative factorises K + D (sparse).
+    const bool fits = nT <= options_.max_bordered && columns_.size() + new_columns <= max_columns_;
+    bool bordered = fits;
+    if (fits) {
+        if (factor_seconds_ < 0) bordered = new_columns <= options_.max_new_columns;
+        else {
+            const double dense = std::pow(double(nT + kernel), 3) / 3e9;
+            const double estimate = (new_columns + 1) * column_seconds_ + dense;
+            // New columns are an investment: they serve the following steps too.
+            bordered = estimate <= 2.0 * factor_seconds_ || new_columns <= options_.max_new_columns / 4;
+        }
+    }
+    if (!bordered) return solve_factorized(s);
+    if (nT + kernel == 0) {
+        ++bordered_steps_;
+        return reduced_->recover(s, apply_G(r));
+    }
+
+    std::vector<int> T = S;
+    T.insert(T.end(), X.begin(), X.end());
+    std::vector<const Vector*> cols(nT);
+    for (int k = 0; k < nT; ++k) cols[k] = &column(T[k]);
+    const Vector Gr = apply_G(r);
+    const int N = nT + kernel;
+    Eigen::MatrixXd H(N, N);
+    Vector rhs(N);
+    // Rows S: (D⁻¹ + G_SS) w − G_SX λ − c z_S = (G r)_S;  rows X: −G_XS w + G_XX λ + c z_X = q̂ − (G r)_X.
+    for (int a = 0; a < nT; ++a) {
+        const int i = T[a];
+        const bool row_in_S = a < nS;
+        for (int b = 0; b < nT; ++b) {
+            const double g = (*cols[b])[i];  // G_{i, T[b]}
+            const bool col_in_S = b < nS;
+            H(a, b) = (row_in_S == col_in_S) ? g : -g;
+        }
+        if (row_in_S) H(a, a) += 1.0 / D[i];
+        rhs[a] = row_in_S ? Gr[i] : fixed[i] - Gr[i];
+        if (kernel) H(a, nT) = row_in_S ? -z_[i] : z_[i];
+    }
+    if (kernel) {
+        // zᵀ(r − E_S w + E_X λ) = 0: −z_Sᵀ w + z_Xᵀ λ = −zᵀ r.
+        for (int b = 0; b < nT; ++b) H(nT, b) = b < nS ? -z_[T[b]] : z_[T[b]];
+        H(nT, nT) = 0.0;
+        rhs[nT] = -z_.dot(r);
+    }
+    const Vector sol = H.partialPivLu().solve(rhs);
+    if (!sol.allFinite()) return solve_factorized(s);
+    // q = G r − Σ_S w_j G e_j + Σ_X λ_k G e_k + c z.
+    Vector q = Gr;
+    for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
+    if (kernel) q += sol[nT] * z_;
+    for (int i : X) q[i] = fixed[i];  // exact, not up to round-off
+    ++bordered_steps_;
+    return reduced_->recover(s, q);
+}
+
+}  // namespace madcones::control

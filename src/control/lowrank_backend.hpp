@@ -1,0 +1,69 @@
+#pragma once
+// Backend "lowrank": every Newton step from ONE sparse Cholesky factorisation of A (NOTES §2:
+// K⁻¹ = A⁻¹ W A⁻¹ for K = A W⁻¹ A, A symmetric), instead of a numeric factorisation of the much
+// denser K per step.
+//
+// A step of the reduced system (reduced_system.hpp) is: (K + D) q = r on the free indices, with
+// D = diag(b/a) non-zero only on a set S (the active set of Stage I), and q fixed on a set X (the
+// active set of Stage II). With G = K⁻¹ that is a bordered system of size |S| + |X| (+1 for the
+// kernel mode of a singular A):
+//
+//     q = G (r − E_S w + E_X λ) + c z,   (D_S⁻¹ + G_SS) w − G_SX λ − c z_S = (G r)_S,
+//     G_XS w − G_XX λ − c z_X = (G r)_X − q̂_X,   z_Sᵀ w − z_Xᵀ λ = zᵀ r,
+//
+// whose dense matrix needs the columns G e_i, i ∈ S ∪ X: two solves with the factor each,
+// cached for the whole solve (active sets change little between steps). When the sets are large
+// (the first, strongly regularised γ) the step falls back to factorising K + D like the
+// "cholmod" backend. With a kernel z (closed surfaces, free boundaries) A is grounded at one
+// index and G is a generalised inverse with K G y = y on z⊥, made W-orthogonal to z.
+#include <Eigen/CholmodSupport>
+#include <memory>
+#include <unordered_map>
+
+#include "control/reduced_system.hpp"
+
+namespace madcones::control {
+
+struct LowRankOptions {
+    // A step uses the bordered system if it needs at most this many new cached columns and
+    // |S ∪ X| ≤ max_bordered; otherwise it factorises K + D.
+    int max_new_columns = 64;
+    int max_bordered = 1500;
+    double cache_megabytes = 2048;  // cached columns G e_i (8n bytes each)
+};
+
+class LowRankBackend : public LinearSolverBackend {
+public:
+    explicit LowRankBackend(LowRankOptions options = {}) : options_(options) {}
+    std::string name() const override { return "lowrank"; }
+    void setup(const ControlProblem& problem) override;
+    NewtonStep solve(const NewtonSystem& system) override;
+
+    // Counters of the last solve (for benchmarks): steps by path, columns computed.
+    int bordered_steps() const { return bordered_steps_; }
+    int factorized_steps() const { return factorized_steps_; }
+    int columns_computed() const { return columns_computed_; }
+
+private:
+    Vector apply_G(const Vector& y) const;          // K⁻¹ y (generalised inverse with a kernel)
+    Vector apply_A_inverse(const Vector& y) const;  // grounded solve, W-orthogonal to z
+    const Vector& column(int i);                    // cached G e_i
+    NewtonStep solve_factorized(const NewtonSystem& system);
+
+    LowRankOptions options_;
+    const ControlProblem* problem_ = nullptr;
+    std::unique_ptr<ReducedSystem> reduced_;
+    Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> a_factor_;
+    Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> k_factor_;  // fallback, analysed lazily
+    bool k_analysed_ = false;
+    int ground_ = -1;  // grounded index of a singular A
+    Vector z_, Wz_;    // kernel vector and W z (empty without a kernel)
+    double zWz_ = 0;
+    std::unordered_map<int, Vector> columns_;
+    size_t max_columns_ = 0;
+    int bordered_steps_ = 0, factorized_steps_ = 0, columns_computed_ = 0;
+    double column_seconds_ = 0;   // running mean time of one cached column (two solves with A)
+    double factor_seconds_ = -1;  // running mean time of a factorised step (< 0: none yet)
+};
+
+}  // namespace madcones::control
