@@ -277,10 +277,40 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         return loop.run(x, gamma, max_iterations, stop_on_cycle);
     };
     double last_gamma = 0.0;
+    double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
     for (double gamma : options.gammas) {
         if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
-        converged = continue_to(gamma, options.max_iterations) && converged;
-        last_gamma = gamma;
+        if (last_gamma == 0.0 || gamma >= last_gamma || options.gamma_attempt_iterations <= 0) {
+            converged = continue_to(gamma, options.max_iterations) && converged;
+            last_gamma = gamma;
+            continue;
+        }
+        // Adaptive refinement of the schedule: a γ whose Newton iteration has not converged in
+        // gamma_attempt_iterations steps started too far from its solution (on noisy meshes the
+        // regularised support reorganises between decades and the line search then crawls).
+        // Return to the last solution and try the geometric midpoint, down to min_gamma_step
+        // decades; then run uncapped. Every scheduled γ is still solved. A reduced step stays
+        // reduced for the following intervals and doubles back after an easy γ (≤ ⅓ of the cap).
+        step = std::min(step, std::log10(last_gamma / gamma));
+        while (last_gamma > gamma) {
+            double next = last_gamma / std::pow(10.0, step);
+            if (next < gamma * (1 + 1e-9)) next = gamma;
+            const bool can_refine = step / 2 >= options.min_gamma_step;
+            const Iterate saved = x;
+            const double saved_previous = previous_gamma;
+            const int solves_before = result.linear_solves;
+            const bool ok = continue_to(next, can_refine ? options.gamma_attempt_iterations : options.max_iterations);
+            if (!ok && can_refine) {
+                x = saved;
+                previous_gamma = saved_previous;
+                step /= 2;
+                ++result.rejected_gammas;
+                continue;
+            }
+            converged = ok && converged;
+            last_gamma = next;
+            if (3 * (result.linear_solves - solves_before) <= options.gamma_attempt_iterations) step *= 2;
+        }
     }
     if (options.stage2) {
         // Stage II is the primal–dual active-set method, which converges only from close enough

@@ -27,6 +27,11 @@ struct SolverOptions {
     std::vector<double> gammas = geometric_schedule(10);
     bool stage2 = true;            // run the exact Stage II after the schedule
     int max_iterations = 100;      // per stage and γ
+    // Adaptive schedule: a γ not solved within gamma_attempt_iterations Newton steps is rejected
+    // (the solve returns to the previous γ's solution) and the geometric midpoint is tried first,
+    // halving the step down to min_gamma_step decades (then uncapped). 0: the plain schedule.
+    int gamma_attempt_iterations = 8;
+    double min_gamma_step = 0.125;
     // Stage II safeguard: an attempt capped at stage2_attempt_iterations that does not converge
     // sends the solve back to the schedule's last iterate, one more γ (÷10) is run, and Stage II
     // is tried again — at most max_schedule_extensions times (0: plain Stage II).
@@ -45,6 +50,7 @@ struct SolveResult {
     Certificate certificate;
     int linear_solves = 0;
     int schedule_extensions = 0;  // γ added after the schedule by the Stage II safeguard
+    int rejected_gammas = 0;      // γ attempts abandoned by the adaptive schedule (their steps count)
     double seconds = 0;
     double solve_seconds = 0;  // part of `seconds` spent in the backend
     bool converged = false;
