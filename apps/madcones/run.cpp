@@ -94,6 +94,8 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeResul
         .add("relative_duality_gap", c.relative_gap())
         .add("kkt_residual", c.kkt_residual())
         .add("linear_solves", r.solve.linear_solves)
+        .add("rejected_gammas", r.solve.rejected_gammas)
+        .add("schedule_extensions", r.solve.schedule_extensions)
         .add("converged", r.solve.converged)
         .add("backend", r.solve.backend)
         .add("clusters", static_cast<int>(r.clusters.size()))

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 #include "control/kernel_mode.hpp"
@@ -98,13 +99,15 @@ public:
     }
 
     // Runs one stage to convergence; returns true if it converged.
-    bool run(Iterate& x, double gamma, int max_iterations, bool stop_on_cycle = false) {
+    bool run(Iterate& x, double gamma, int max_iterations, bool stop_on_cycle = false,
+             int max_damped_steps = std::numeric_limits<int>::max()) {
         const int stage = gamma > 0 ? 1 : 2;
         if (stage == 1) {
             apply_regularized_control(x, gamma);
             if (p_.kernel) balance_kernel_mode(p_, x.phi, x.mu, gamma);
         }
         bool last_full_step = false;
+        int damped_steps = 0;  // line-search-shortened steps: the sign of a crawl
         ActiveSetHistory stage2_sets;  // Stage II: a set seen before means PDAS is cycling
         for (int it = 0;; ++it) {
             Evaluation e = evaluate(x, gamma);
@@ -137,7 +140,7 @@ public:
             // attempt that can be retried stops there; otherwise the iteration runs to its cap.
             const bool cycling = stop_on_cycle && stage == 2 && !converged && revisits(stage2_sets.sets(), active);
             if (stage == 2) stage2_sets.record(active);
-            if (converged || cycling || it >= max_iterations) {
+            if (converged || cycling || it >= max_iterations || damped_steps >= max_damped_steps) {
                 push(rec);
                 return converged;
             }
@@ -150,6 +153,7 @@ public:
             rec.step_norm = step.dphi.lpNorm<Eigen::Infinity>();
             rec.step_length = take_step(x, step, e, gamma);
             last_full_step = rec.step_length == 1.0;
+            damped_steps += !last_full_step;
             push(rec);
         }
     }
@@ -262,7 +266,8 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     NewtonLoop loop(problem, backend, options, result, t0);
     bool converged = true;
     double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
-    auto continue_to = [&](double gamma, int max_iterations, bool stop_on_cycle = false) {
+    auto continue_to = [&](double gamma, int max_iterations, bool stop_on_cycle = false,
+                           int max_damped_steps = std::numeric_limits<int>::max()) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
         // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
@@ -274,7 +279,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
         }
         x.u = problem.state_from_adjoint(x.phi, x.u);
         previous_gamma = gamma;
-        return loop.run(x, gamma, max_iterations, stop_on_cycle);
+        return loop.run(x, gamma, max_iterations, stop_on_cycle, max_damped_steps);
     };
     double last_gamma = 0.0;
     double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
@@ -299,7 +304,8 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
             const Iterate saved = x;
             const double saved_previous = previous_gamma;
             const int solves_before = result.linear_solves;
-            const bool ok = continue_to(next, can_refine ? options.gamma_attempt_iterations : options.max_iterations);
+            const bool ok = can_refine ? continue_to(next, options.max_iterations, false, options.gamma_attempt_iterations)
+                                       : continue_to(next, options.max_iterations);
             if (!ok && can_refine) {
                 x = saved;
                 previous_gamma = saved_previous;

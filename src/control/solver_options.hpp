@@ -27,9 +27,10 @@ struct SolverOptions {
     std::vector<double> gammas = geometric_schedule(10);
     bool stage2 = true;            // run the exact Stage II after the schedule
     int max_iterations = 100;      // per stage and γ
-    // Adaptive schedule: a γ not solved within gamma_attempt_iterations Newton steps is rejected
-    // (the solve returns to the previous γ's solution) and the geometric midpoint is tried first,
-    // halving the step down to min_gamma_step decades (then uncapped). 0: the plain schedule.
+    // Adaptive schedule: a γ whose Newton iteration needed gamma_attempt_iterations damped
+    // (line-search-shortened) steps is rejected (the solve returns to the previous γ's solution)
+    // and the geometric midpoint is tried first, halving the step down to min_gamma_step decades
+    // (then uncapped). Full steps are never held against an attempt. 0: the plain schedule.
     int gamma_attempt_iterations = 8;
     double min_gamma_step = 0.125;
     // Stage II safeguard: an attempt capped at stage2_attempt_iterations that does not converge

@@ -74,3 +74,26 @@ TEST_CASE("the naive L¹-function foil (Fig. 8) is never better than the measure
     for (const auto& c : rf.raw.cones) sum += c.angle;
     CHECK(sum == Approx(4 * std::numbers::pi).margin(1e-8));
 }
+
+TEST_CASE("adaptive schedule: a crawling γ is rejected and split, the optimum is the same", "[cones][schedule]") {
+    // On anchor.off (a CAD part: sharp creases, many cones) the plain decade schedule makes the
+    // line search crawl at some γ; the adaptive one (engine.md, "Adaptive schedule") rejects it
+    // and solves its geometric midpoint first.
+    auto m = test::load_cgal("anchor.off");
+    auto problem = problems::make_cone_problem("auto", *m->geometry, {});
+    auto backend = control::make_backend("cholmod");
+    problems::ConeSolveOptions adaptive, plain;
+    plain.solver.gamma_attempt_iterations = 0;
+    const auto a = problems::solve_cones(*problem, *backend, adaptive);
+    const auto p = problems::solve_cones(*problem, *backend, plain);
+    INFO("adaptive: " << a.solve.linear_solves << " solves, " << a.solve.rejected_gammas << " rejected; plain: "
+                      << p.solve.linear_solves << " solves");
+    REQUIRE(a.solve.converged);
+    CHECK(a.solve.rejected_gammas >= 1);
+    CHECK(p.solve.rejected_gammas == 0);
+    CHECK(a.solve.certificate.relative_gap() <= 1e-9);
+    CHECK(a.solve.certificate.kkt_residual() <= 1e-10);
+    REQUIRE(p.solve.converged);
+    CHECK(a.objective() == Approx(p.objective()).epsilon(1e-9));
+    CHECK(a.solve.linear_solves < p.solve.linear_solves);  // measured: 54 against 58
+}
