@@ -6,6 +6,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sys/wait.h>
+#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -18,14 +19,19 @@ struct Run {
 
 Run run(const std::string& args) {
     const fs::path dir = fs::temp_directory_path();
-    const fs::path out = dir / "madcones_cli_out.txt", err = dir / "madcones_cli_err.txt";
+    // Per-process names: ctest runs the test cases of this file in parallel processes.
+    const std::string tag = std::to_string(::getpid());
+    const fs::path out = dir / ("madcones_cli_out_" + tag + ".txt"), err = dir / ("madcones_cli_err_" + tag + ".txt");
     const std::string cmd = std::string(MADCONES_APP) + " " + args + " > " + out.string() + " 2> " + err.string();
     const int raw = std::system(cmd.c_str());
     auto slurp = [](const fs::path& p) {
         std::ifstream in(p);
         return std::string((std::istreambuf_iterator<char>(in)), {});
     };
-    return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+    Run r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
+    fs::remove(out);
+    fs::remove(err);
+    return r;
 }
 
 std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
