@@ -88,23 +88,15 @@ NewtonStep LowRankBackend::solve_factorized(const NewtonSystem& system) {
 }
 
 NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
-    const ControlProblem& p = *problem_;
-    const int n = p.size();
-    // The reduced system's right-hand side and sets (reduced_system.hpp).
-    const Vector t = -s.r_state - p.A * (p.W.cwiseInverse().cwiseProduct(s.r_adjoint));
+    const int n = problem_->size();
+    // The reduced system's parts (reduced_system.hpp); the row of a fixed index is free (its
+    // multiplier λ_i), so its right-hand side is 0 there.
+    const ReducedSystem::Split parts = reduced_->split(s);
+    const Vector &r = parts.rhs, &fixed = parts.fixed_value, &D = parts.D;
     std::vector<int> S, X;
-    Vector r(n), fixed = Vector::Zero(n), D = Vector::Zero(n);
     for (int i = 0; i < n; ++i) {
-        if (s.a[i] == 0.0) {
-            if (!(s.b[i] > 0.0)) throw std::logic_error("lowrank backend: fixed index needs b > 0");
-            X.push_back(i);
-            fixed[i] = s.r_control[i] / s.b[i];
-            r[i] = 0.0;  // the row of a fixed index is free (its multiplier λ_i)
-        } else {
-            r[i] = t[i] + s.r_control[i] / s.a[i];
-            D[i] = s.b[i] / s.a[i];
-            if (D[i] != 0.0) S.push_back(i);
-        }
+        if (parts.fixed[i]) X.push_back(i);
+        else if (D[i] != 0.0) S.push_back(i);
     }
     const int nS = static_cast<int>(S.size()), nX = static_cast<int>(X.size());
     const int nT = nS + nX, kernel = z_.size() ? 1 : 0;

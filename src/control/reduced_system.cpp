@@ -25,21 +25,29 @@ ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) 
             if (K_.innerIndexPtr()[p] == c) diagonal_position_[c] = p;
 }
 
-ReducedSystem::Reduced ReducedSystem::reduce(const NewtonSystem& s) const {
+ReducedSystem::Split ReducedSystem::split(const NewtonSystem& s) const {
     const int n = problem_.size();
     const Vector t = -s.r_state - problem_.A * (W_inv_.asDiagonal() * s.r_adjoint);
-    Vector fixed_dphi = Vector::Zero(n);
-    Mask fixed(n, 0);
+    Split out{Vector::Zero(n), Vector::Zero(n), Vector::Zero(n), Mask(n, 0)};
     for (int i = 0; i < n; ++i)
         if (s.a[i] == 0.0) {
             if (!(s.b[i] > 0.0)) throw std::logic_error("reduced system: fixed index needs b > 0");
-            fixed[i] = 1;
-            fixed_dphi[i] = s.r_control[i] / s.b[i];
+            out.fixed[i] = 1;
+            out.fixed_value[i] = s.r_control[i] / s.b[i];
+        } else {
+            out.rhs[i] = t[i] + s.r_control[i] / s.a[i];
+            out.D[i] = s.b[i] / s.a[i];
         }
+    return out;
+}
+
+ReducedSystem::Reduced ReducedSystem::reduce(const NewtonSystem& s) const {
+    const int n = problem_.size();
+    const Split parts = split(s);
+    const Mask& fixed = parts.fixed;
     Reduced out{K_, Vector(n)};
-    const Vector coupling = K_ * fixed_dphi;  // moves the known δφ to the right-hand side
-    for (int i = 0; i < n; ++i)
-        out.rhs[i] = fixed[i] ? fixed_dphi[i] : t[i] + s.r_control[i] / s.a[i] - coupling[i];
+    const Vector coupling = K_ * parts.fixed_value;  // moves the known δφ to the right-hand side
+    for (int i = 0; i < n; ++i) out.rhs[i] = fixed[i] ? parts.fixed_value[i] : parts.rhs[i] - coupling[i];
     double* val = out.matrix.valuePtr();
     for (int c = 0; c < n; ++c)
         for (int p = out.matrix.outerIndexPtr()[c]; p < out.matrix.outerIndexPtr()[c + 1]; ++p) {
@@ -47,7 +55,7 @@ ReducedSystem::Reduced ReducedSystem::reduce(const NewtonSystem& s) const {
             if (fixed[r] || fixed[c]) val[p] = (r == c) ? 1.0 : 0.0;
         }
     for (int i = 0; i < n; ++i)
-        if (!fixed[i]) val[diagonal_position_[i]] += s.b[i] / s.a[i];
+        if (!fixed[i]) val[diagonal_position_[i]] += parts.D[i];
     return out;
 }
 

@@ -25,6 +25,15 @@ public:
         Vector rhs;
     };
     Reduced reduce(const NewtonSystem& system) const;
+
+    // The reduced system before it is assembled: (K + diag(D)) δφ = rhs on the free indices
+    // (a > 0; rhs = t + r_control/a, D = b/a), δφ = fixed_value on the fixed ones (a = 0; rhs
+    // and D are 0 there). Backends that do not factorise K (lowrank) start from this.
+    struct Split {
+        Vector rhs, D, fixed_value;
+        Mask fixed;
+    };
+    Split split(const NewtonSystem& system) const;
     NewtonStep recover(const NewtonSystem& system, const Vector& dphi) const;
 
 private:
