@@ -43,30 +43,36 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     factor_seconds_ = -1;
 }
 
-Vector LowRankBackend::apply_A_inverse(const Vector& y) const {
+Eigen::MatrixXd LowRankBackend::apply_A_inverse(const Eigen::MatrixXd& y) const {
     if (ground_ < 0) return a_factor_.solve(y);
-    Vector rhs = y;
-    rhs[ground_] = 0.0;
-    Vector x = a_factor_.solve(rhs);
-    x -= (Wz_.dot(x) / zWz_) * z_;  // W-orthogonal to z, so that W x ∈ z⊥ = range(A)
+    Eigen::MatrixXd rhs = y;
+    rhs.row(ground_).setZero();
+    Eigen::MatrixXd x = a_factor_.solve(rhs);
+    // W-orthogonal to z, so that W x ∈ z⊥ = range(A).
+    x -= z_ * ((Wz_.transpose() * x) / zWz_);
     return x;
 }
 
-Vector LowRankBackend::apply_G(const Vector& y) const {
-    return apply_A_inverse(problem_->W.cwiseProduct(apply_A_inverse(y)));
+Eigen::MatrixXd LowRankBackend::apply_G(const Eigen::MatrixXd& y) const {
+    return apply_A_inverse(problem_->W.asDiagonal() * apply_A_inverse(y));
 }
 
-const Vector& LowRankBackend::column(int i) {
-    auto it = columns_.find(i);
-    if (it != columns_.end()) return it->second;
+void LowRankBackend::compute_columns(const std::vector<int>& indices) {
+    std::vector<int> missing;
+    for (int i : indices)
+        if (!columns_.count(i)) missing.push_back(i);
+    if (missing.empty()) return;
+    // One block solve for all new columns: CHOLMOD's supernodal solve with many right-hand
+    // sides runs at BLAS-3 speed, several times faster per column than one at a time.
     const auto t0 = Clock::now();
-    Vector e = Vector::Zero(problem_->size());
-    e[i] = 1.0;
-    Vector g = apply_G(e);
-    const double t = seconds_since(t0);
-    column_seconds_ = columns_computed_ == 0 ? t : 0.8 * column_seconds_ + 0.2 * t;
-    ++columns_computed_;
-    return columns_.emplace(i, std::move(g)).first->second;
+    const int n = problem_->size(), k = static_cast<int>(missing.size());
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, k);
+    for (int c = 0; c < k; ++c) E(missing[c], c) = 1.0;
+    const Eigen::MatrixXd Y = apply_G(E);
+    for (int c = 0; c < k; ++c) columns_.emplace(missing[c], Y.col(c));
+    const double per_column = seconds_since(t0) / k;
+    column_seconds_ = columns_computed_ == 0 ? per_column : 0.5 * column_seconds_ + 0.5 * per_column;
+    columns_computed_ += k;
 }
 
 NewtonStep LowRankBackend::solve_factorized(const NewtonSystem& system) {
@@ -119,14 +125,15 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     if (!bordered) return solve_factorized(s);
     if (nT + kernel == 0) {
         ++bordered_steps_;
-        return reduced_->recover(s, apply_G(r));
+        return reduced_->recover(s, apply_G(r).col(0));
     }
 
     std::vector<int> T = S;
     T.insert(T.end(), X.begin(), X.end());
+    compute_columns(T);
     std::vector<const Vector*> cols(nT);
-    for (int k = 0; k < nT; ++k) cols[k] = &column(T[k]);
-    const Vector Gr = apply_G(r);
+    for (int k = 0; k < nT; ++k) cols[k] = &columns_.at(T[k]);
+    const Vector Gr = apply_G(r).col(0);
     const int N = nT + kernel;
     Eigen::MatrixXd H(N, N);
     Vector rhs(N);

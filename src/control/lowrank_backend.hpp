@@ -45,9 +45,10 @@ public:
     int columns_computed() const { return columns_computed_; }
 
 private:
-    Vector apply_G(const Vector& y) const;          // K⁻¹ y (generalised inverse with a kernel)
-    Vector apply_A_inverse(const Vector& y) const;  // grounded solve, W-orthogonal to z
-    const Vector& column(int i);                    // cached G e_i
+    // K⁻¹ y column by column (a generalised inverse with a kernel).
+    Eigen::MatrixXd apply_G(const Eigen::MatrixXd& y) const;
+    Eigen::MatrixXd apply_A_inverse(const Eigen::MatrixXd& y) const;  // grounded, W-orthogonal to z
+    void compute_columns(const std::vector<int>& indices);          // cache G e_i, one block solve
     NewtonStep solve_factorized(const NewtonSystem& system);
 
     LowRankOptions options_;
