@@ -12,9 +12,13 @@ Vector solve_state(const ControlProblem& p, const Vector& mu) {
     SparseMatrix A = p.A;
     if (p.kernel) {
         const Vector& z = *p.kernel;
-        const double imbalance = z.dot(rhs), scale = z.cwiseAbs().dot(rhs.cwiseAbs()) + 1e-300;
+        // Relative to the data, not to f − μ itself, which vanishes where the control cancels
+        // f (a cube: cones exactly at its corners, f − μ ≈ 0 everywhere).
+        const double imbalance = z.dot(rhs),
+                     scale = z.cwiseAbs().dot(p.f.cwiseAbs() + p.apply_B(mu).cwiseAbs()) + 1e-300;
         if (std::abs(imbalance) > 1e-9 * scale)
-            throw std::invalid_argument("solve_state: the control does not balance the kernel (zᵀ(f − μ) ≠ 0)");
+            throw std::invalid_argument("solve_state: the control does not balance the kernel (zᵀ(f − μ) = " +
+                                        std::to_string(imbalance) + ", relative " + std::to_string(imbalance / scale) + ")");
         // Ground index 0: its equation is implied by the others once the rhs is balanced.
         rhs -= (imbalance / z.squaredNorm()) * z;
         for (int c = 0; c < A.outerSize(); ++c)

@@ -97,3 +97,19 @@ TEST_CASE("adaptive schedule: a crawling γ is rejected and split, the optimum i
     CHECK(a.objective() == Approx(p.objective()).epsilon(1e-9));
     CHECK(a.solve.linear_solves < p.solve.linear_solves);  // measured: 54 against 58
 }
+
+TEST_CASE("a cube: one cone of π/2 at each corner, zero distortion, post-processing intact", "[cones][reference]") {
+    // The cones cancel the curvature exactly, so f − μ ≈ 0 everywhere: the merged-state solve
+    // once measured the kernel balance relative to that and refused the optimum.
+    auto m = test::load_cgal("cube-meshed.off");
+    auto problem = problems::make_cone_problem("auto", *m->geometry, {});
+    auto backend = control::make_backend("cholmod");
+    const auto r = problems::solve_cones(*problem, *backend);
+    REQUIRE(r.solve.converged);
+    REQUIRE(r.raw.cones.size() == 8);
+    for (const auto& c : r.raw.cones) CHECK(c.angle == Approx(std::numbers::pi / 2).epsilon(1e-9));
+    CHECK(r.raw.energy < 1e-12);
+    REQUIRE(r.reoptimized.has_value());
+    CHECK(r.merged.cones.size() == 8);
+    CHECK(r.reoptimized->energy < 1e-12);
+}

@@ -49,6 +49,14 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     const fem::Vector cone_mu = problem.fields(r.solve).mu;  // cone sites only, per vertex
     r.raw = configuration(problem, extract_cones(cone_mu, options.cone_tolerance), r.solve.u, r.solve.phi, r.solve.mu);
     r.clusters = cluster_cones(r.raw.cones, problem.geometry());
+    if (!r.solve.converged) {
+        // No optimum to post-process: the merged state would be solved with a μ that does not
+        // satisfy the state equation (on closed surfaces it may not even balance the kernel).
+        // Report the raw iterate as it is; front ends flag the run as not converged.
+        r.merged = r.raw;
+        r.reoptimization_note = "the convex solve did not converge";
+        return r;
+    }
     if (problem.num_sites() == 0) {
         // Controls that are not vertex measures (the L¹ foil): merged = raw, nothing to re-optimise.
         r.merged = r.raw;
