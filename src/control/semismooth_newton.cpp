@@ -290,11 +290,11 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
             last_gamma = gamma;
             continue;
         }
-        // Adaptive refinement of the schedule: a γ whose Newton iteration has not converged in
-        // gamma_attempt_iterations steps started too far from its solution (on noisy meshes the
-        // regularised support reorganises between decades and the line search then crawls).
-        // Return to the last solution and try the geometric midpoint, down to min_gamma_step
-        // decades; then run uncapped. Every scheduled γ is still solved. A reduced step stays
+        // Adaptive refinement of the schedule: a γ whose Newton iteration needed
+        // gamma_attempt_iterations damped steps started too far from its solution (on noisy
+        // meshes the regularised support reorganises between decades and the line search then
+        // crawls). Return to the last solution and try the geometric midpoint, down to
+        // min_gamma_step decades; then run uncapped. Every scheduled γ is still solved. A reduced step stays
         // reduced for the following intervals and doubles back after an easy γ (≤ ⅓ of the cap).
         step = std::min(step, std::log10(last_gamma / gamma));
         while (last_gamma > gamma) {
@@ -304,8 +304,8 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
             const Iterate saved = x;
             const double saved_previous = previous_gamma;
             const int solves_before = result.linear_solves;
-            const bool ok = can_refine ? continue_to(next, options.max_iterations, false, options.gamma_attempt_iterations)
-                                       : continue_to(next, options.max_iterations);
+            const int damped_cap = can_refine ? options.gamma_attempt_iterations : std::numeric_limits<int>::max();
+            const bool ok = continue_to(next, options.max_iterations, false, damped_cap);
             if (!ok && can_refine) {
                 x = saved;
                 previous_gamma = saved_previous;
