@@ -171,6 +171,7 @@ public:
         if (setups++ == 0) first_setup_seconds = t;
     }
     control::NewtonStep solve(const control::NewtonSystem& s) override { return inner_.solve(s); }
+    std::vector<std::pair<std::string, double>> counters() const override { return inner_.counters(); }
     double first_setup_seconds = 0;  // the convex solve's (later ones: re-optimisation)
     int setups = 0;
 
@@ -262,6 +263,7 @@ struct BackendRun {
     bool converged = false;
     int cones = 0;
     std::string description;
+    std::vector<std::pair<std::string, double>> counters;  // the backend's, convex solve
 };
 
 std::string per_gamma_solves(const control::SolveResult& s) {
@@ -409,6 +411,7 @@ int main(int argc, char** argv) {
                     run.gap = res.solve.certificate.gap;
                     run.converged = res.solve.converged;
                     run.cones = static_cast<int>(res.raw.cones.size());
+                    run.counters = res.solve.backend_counters;
                     run.reps = r + 1;
                     if (auto* pb = dynamic_cast<control::PetscBackend*>(backend.get()))
                         run.description = pb->solver_description();
@@ -491,6 +494,7 @@ int main(int argc, char** argv) {
                 .add("objective_rel_diff_vs_reference", rel_ref)
                 .add("seconds_ratio_vs_cholmod", ratio);
             if (!r.description.empty()) j.add("solver", r.description);
+            for (const auto& [key, value] : r.counters) j.add(key, value);
             j.print();
         }
 

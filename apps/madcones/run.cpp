@@ -106,6 +106,7 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeResul
         .add("reoptimized", r.reoptimized.has_value())
         .add("solve_seconds", r.solve.seconds)
         .add("seconds", seconds);
+    for (const auto& [name, v] : r.solve.backend_counters) j.add("backend_" + name, v);
     std::string list = "[";
     for (size_t k = 0; k < files.size(); ++k) {
         if (k) list += ", ";

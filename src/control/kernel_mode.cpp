@@ -1,6 +1,7 @@
 #include "control/kernel_mode.hpp"
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace madcones::control {
@@ -13,15 +14,19 @@ struct Balance {
     const Vector& psi;
     const Vector& w;
     double gamma, target;
-    double operator()(double c) const {
+    double operator()(double c) const { return evaluate(c).value; }
+    // h(c) and a generalised derivative h'(c) = Σ w_j² prox'_j / γ_j (≥ 0).
+    ProxValue evaluate(double c) const {
         const Regularizer& R = *p.regularizer;
-        double s = 0.0;
+        double s = 0.0, ds = 0.0;
         for (int j = 0; j < p.num_controls(); ++j)
             if (w[j] != 0.0) {
                 const double gj = gamma * p.my_weight(j);
-                s += w[j] * R.prox(j, (psi[j] + c * w[j]) / gj, 1.0 / gj).value;
+                const ProxValue v = R.prox(j, (psi[j] + c * w[j]) / gj, 1.0 / gj);
+                s += w[j] * v.value;
+                ds += w[j] * w[j] * v.slope / gj;
             }
-        return s - target;
+        return {s - target, ds};
     }
 };
 
@@ -42,44 +47,37 @@ void balance_kernel_mode(const ControlProblem& p, Vector& phi, Vector& mu, doubl
     const Vector psi = p.apply_Bt(phi), w = p.apply_Bt(z);
     const Balance h{p, psi, w, gamma, z.dot(p.f)};
     const double scale = std::max(std::abs(h.target), 1.0) * 1e-14;
-    // Bracket a root by doubling outwards.
-    double lo = 0.0, hi = 0.0, h0 = h(0.0);
+    // h is monotone and piecewise linear: Newton's step lands on the root of the current piece,
+    // so a handful of evaluations suffice (the bracketing regula falsi this replaces took ~100
+    // per call on bunny00.off, 11% of a solve). The bracket [lo, hi] keeps it safe: a step that
+    // leaves the bracket, or a flat piece, is replaced by regula falsi or by doubling outwards.
     double step = std::max(1.0, phi.lpNorm<Eigen::Infinity>());
-    if (h0 < 0) {
-        hi = step;
-        while (h(hi) < 0) {
-            lo = hi;
-            hi += (step *= 2);
-            if (step > 1e30) throw std::runtime_error("kernel mode: no shift balances zᵀμ = zᵀf (infeasible bounds?)");
+    const double inf = std::numeric_limits<double>::infinity();
+    double lo = -inf, hi = inf, flo = 0, fhi = 0, c = 0.0;
+    bool found = false;
+    for (int k = 0; k < 200; ++k) {
+        const ProxValue hv = h.evaluate(c);
+        if (std::abs(hv.value) <= scale) {
+            found = true;
+            break;
         }
-    } else {
-        lo = -step;
-        while (h(lo) > 0) {
-            hi = lo;
-            lo -= (step *= 2);
-            if (step > 1e30) throw std::runtime_error("kernel mode: no shift balances zᵀμ = zᵀf (infeasible bounds?)");
+        if (hv.value < 0) lo = c, flo = hv.value;
+        else hi = c, fhi = hv.value;
+        double next = hv.slope > 0 ? c - hv.value / hv.slope : (hv.value < 0 ? c + step : c - step);
+        if (hv.slope <= 0) step *= 2;
+        if (std::isfinite(lo) && std::isfinite(hi) && !(next > lo && next < hi)) {
+            next = lo - flo * (hi - lo) / (fhi - flo);  // regula falsi inside the bracket
+            if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);
         }
+        if (std::abs(next) > 1e30) throw std::runtime_error("kernel mode: no shift balances zᵀμ = zᵀf (infeasible bounds?)");
+        if (std::isfinite(lo) && std::isfinite(hi) && hi - lo <= 1e-15 * std::max({1.0, std::abs(lo), std::abs(hi)})) {
+            c = 0.5 * (lo + hi);  // h jumps here (a kink steeper than round-off): its best point
+            found = true;
+            break;
+        }
+        c = next;
     }
-    // Regula falsi (Illinois) is exact on a linear piece; fall back to the plateau midpoint
-    // when h vanishes on a whole interval.
-    double flo = h(lo), fhi = h(hi), c = lo;
-    int side = 0;
-    for (int k = 0; k < 100; ++k) {
-        c = (fhi - flo) != 0 ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
-        const double fc = h(c);
-        if (std::abs(fc) <= scale) break;
-        if (fc < 0) {
-            lo = c;
-            flo = fc;
-            if (side == -1) fhi *= 0.5;
-            side = -1;
-        } else {
-            hi = c;
-            fhi = fc;
-            if (side == 1) flo *= 0.5;
-            side = 1;
-        }
-    }
+    if (!found && std::isfinite(lo) && std::isfinite(hi)) c = lo - flo * (hi - lo) / (fhi - flo);
     // A plateau of roots: take its midpoint (the ends by bisection). A plateau unbounded on
     // one side (e.g. positive cones only and zᵀf = 0: every small enough shift leaves μ = 0)
     // has no midpoint; take its finite end, where the first index is about to activate.

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace madcones::control {
@@ -34,13 +35,22 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     a_factor_.compute(factor_matrix);
     if (a_factor_.info() != Eigen::Success)
         throw std::runtime_error("lowrank backend: the Cholesky factorisation of A failed (A not positive definite?)");
+    a_factor_nonzeros_ = a_factor_.cholmod().lnz;
     k_analysed_ = false;
     columns_.clear();
     const double bytes = 8.0 * std::max(1, problem.size());
     max_columns_ = static_cast<size_t>(options_.cache_megabytes * 1048576.0 / bytes);
-    bordered_steps_ = factorized_steps_ = columns_computed_ = 0;
-    column_seconds_ = 0;
-    factor_seconds_ = -1;
+    bordered_steps_ = factorized_steps_ = columns_computed_ = refinement_rounds_ = 0;
+    column_total_seconds_ = factor_total_seconds_ = 0;
+}
+
+std::vector<std::pair<std::string, double>> LowRankBackend::counters() const {
+    return {{"bordered_steps", bordered_steps_},
+            {"factorized_steps", factorized_steps_},
+            {"columns_computed", columns_computed_},
+            {"refinement_rounds", refinement_rounds_},
+            {"column_seconds", column_total_seconds_},
+            {"factorized_seconds", factor_total_seconds_}};
 }
 
 Eigen::MatrixXd LowRankBackend::apply_A_inverse(const Eigen::MatrixXd& y) const {
@@ -70,25 +80,28 @@ void LowRankBackend::compute_columns(const std::vector<int>& indices) {
     for (int c = 0; c < k; ++c) E(missing[c], c) = 1.0;
     const Eigen::MatrixXd Y = apply_G(E);
     for (int c = 0; c < k; ++c) columns_.emplace(missing[c], Y.col(c));
-    const double per_column = seconds_since(t0) / k;
-    column_seconds_ = columns_computed_ == 0 ? per_column : 0.5 * column_seconds_ + 0.5 * per_column;
+    column_total_seconds_ += seconds_since(t0);
     columns_computed_ += k;
+}
+
+void LowRankBackend::analyse_K() {
+    if (k_analysed_) return;
+    k_factor_.analyzePattern(reduced_->pattern());
+    if (k_factor_.info() != Eigen::Success) throw std::runtime_error("lowrank backend: symbolic analysis of K failed");
+    k_factor_flops_ = k_factor_.cholmod().fl;
+    k_factor_nonzeros_ = k_factor_.cholmod().lnz;
+    k_analysed_ = true;
 }
 
 NewtonStep LowRankBackend::solve_factorized(const NewtonSystem& system) {
     const auto t0 = Clock::now();
     auto reduced = reduced_->reduce(system);
-    if (!k_analysed_) {
-        k_factor_.analyzePattern(reduced_->pattern());
-        if (k_factor_.info() != Eigen::Success) throw std::runtime_error("lowrank backend: symbolic analysis of K failed");
-        k_analysed_ = true;
-    }
+    analyse_K();
     k_factor_.factorize(reduced.matrix);
     if (k_factor_.info() != Eigen::Success)
         throw std::runtime_error("lowrank backend: the reduced Newton matrix is not positive definite");
     const Vector dphi = k_factor_.solve(reduced.rhs);
-    const double t = seconds_since(t0);
-    factor_seconds_ = factor_seconds_ < 0 ? t : 0.5 * factor_seconds_ + 0.5 * t;
+    factor_total_seconds_ += seconds_since(t0);
     ++factorized_steps_;
     return reduced_->recover(system, dphi);
 }
@@ -109,18 +122,23 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     int new_columns = 0;
     for (int i : S) new_columns += !columns_.count(i);
     for (int i : X) new_columns += !columns_.count(i);
-    // Cost model, from measured times: a bordered step computes its new columns, applies G to r
-    // and factors a dense (|T|+1)² matrix; the alternative factorises K + D (sparse).
+    // Cost model in flops from CHOLMOD's own counts (deterministic, unlike measured times, so a
+    // run's iterates do not depend on the machine's load): a bordered step computes its new
+    // columns (two solve pairs with A's factor each), applies G to the right-hand side and to
+    // the refinement residuals, and factors a dense (|T|+1)² matrix; the alternative factorises
+    // K + D. Measured on camel.off, a block column solve and CHOLMOD's factorisation of K run at
+    // the same flop rate (≈1.2 GFlop/s here), a dense LU about four times faster.
     const bool fits = nT <= options_.max_bordered && columns_.size() + new_columns <= max_columns_;
     bool bordered = fits;
-    if (fits) {
-        if (factor_seconds_ < 0) bordered = new_columns <= options_.max_new_columns;
-        else {
-            const double dense = std::pow(double(nT + kernel), 3) / 3e9;
-            const double estimate = (new_columns + 1) * column_seconds_ + dense;
-            // New columns are an investment: they serve the following steps too.
-            bordered = estimate <= 2.0 * factor_seconds_ || new_columns <= options_.max_new_columns / 4;
-        }
+    if (fits && new_columns > options_.max_new_columns / 4) {
+        analyse_K();
+        const double N = nT + kernel, rounds = options_.refinement_rounds;
+        const double column = 8.0 * a_factor_nonzeros_;
+        const double dense = (2.0 / 3.0) * N * N * N / 4.0;
+        const double estimate = (new_columns + 1 + rounds) * column + dense + 2.0 * n * nT * (1 + rounds);
+        const double factorized = k_factor_flops_ + 4.0 * k_factor_nonzeros_;
+        // New columns are an investment: they serve the following steps too.
+        bordered = estimate <= options_.column_investment * factorized;
     }
     if (!bordered) return solve_factorized(s);
     if (nT + kernel == 0) {
@@ -156,13 +174,39 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
         H(nT, nT) = 0.0;
         rhs[nT] = -z_.dot(r);
     }
-    const Vector sol = H.partialPivLu().solve(rhs);
-    if (!sol.allFinite()) return solve_factorized(s);
-    // q = G r − Σ_S w_j G e_j + Σ_X λ_k G e_k + c z.
-    Vector q = Gr;
-    for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
-    if (kernel) q += sol[nT] * z_;
+    // The bordered system is ill-conditioned when D⁻¹ is tiny (small γ: H ≈ G_SS, whose columns
+    // are smooth Green's functions of neighbouring vertices), so the step is polished by
+    // iterative refinement against the sparse system itself: residual with K (a sparse product),
+    // correction from the same dense LU. Two rounds take the KKT residual from ~1e-9 to round-off.
+    const Eigen::PartialPivLU<Eigen::MatrixXd> lu(H);
+    const SparseMatrix& K = reduced_->pattern();
+    auto bordered_solution = [&](const Vector& Gright, const Vector& sol_rhs) {
+        const Vector sol = lu.solve(sol_rhs);
+        Vector q = Gright;
+        for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
+        if (kernel) q += sol[nT] * z_;
+        return q;
+    };
+    Vector q = bordered_solution(Gr, rhs);
+    if (!q.allFinite()) return solve_factorized(s);
     for (int i : X) q[i] = fixed[i];  // exact, not up to round-off
+    const double r_norm = r.lpNorm<Eigen::Infinity>() + 1e-300;
+    double previous = std::numeric_limits<double>::infinity();
+    for (int round = 0; round < options_.refinement_rounds; ++round) {
+        Vector res = r - K * q - D.cwiseProduct(q);
+        for (int i : X) res[i] = 0.0;  // rows of fixed indices carry their multipliers
+        const double size = res.lpNorm<Eigen::Infinity>();
+        if (size <= 1e-15 * r_norm || size >= previous) break;
+        previous = size;
+        const Vector Gres = apply_G(res).col(0);
+        Vector correction_rhs(N);
+        for (int a = 0; a < nT; ++a) correction_rhs[a] = a < nS ? Gres[T[a]] : -Gres[T[a]];
+        if (kernel) correction_rhs[nT] = -z_.dot(res);
+        Vector dq = bordered_solution(Gres, correction_rhs);
+        for (int i : X) dq[i] = 0.0;
+        q += dq;
+        ++refinement_rounds_;
+    }
     ++bordered_steps_;
     return reduced_->recover(s, q);
 }

@@ -25,11 +25,14 @@
 namespace madcones::control {
 
 struct LowRankOptions {
-    // A step uses the bordered system if it needs at most this many new cached columns and
-    // |S ∪ X| ≤ max_bordered; otherwise it factorises K + D.
+    // A step uses the bordered system if |S ∪ X| ≤ max_bordered and either it needs at most
+    // max_new_columns / 4 new cached columns or its estimated flops are at most
+    // column_investment × those of factorising K + D; otherwise it factorises K + D.
     int max_new_columns = 64;
+    double column_investment = 2.0;
     int max_bordered = 1500;
     double cache_megabytes = 2048;  // cached columns G e_i (8n bytes each)
+    int refinement_rounds = 2;      // iterative refinement of a bordered step (0: none)
 };
 
 class LowRankBackend : public LinearSolverBackend {
@@ -43,6 +46,8 @@ public:
     int bordered_steps() const { return bordered_steps_; }
     int factorized_steps() const { return factorized_steps_; }
     int columns_computed() const { return columns_computed_; }
+    int refinement_rounds() const { return refinement_rounds_; }
+    std::vector<std::pair<std::string, double>> counters() const override;
 
 private:
     // K⁻¹ y column by column (a generalised inverse with a kernel).
@@ -50,6 +55,7 @@ private:
     Eigen::MatrixXd apply_A_inverse(const Eigen::MatrixXd& y) const;  // grounded, W-orthogonal to z
     void compute_columns(const std::vector<int>& indices);          // cache G e_i, one block solve
     NewtonStep solve_factorized(const NewtonSystem& system);
+    void analyse_K();  // symbolic analysis of K (once): pattern and flop count of its factor
 
     LowRankOptions options_;
     const ControlProblem* problem_ = nullptr;
@@ -62,9 +68,10 @@ private:
     double zWz_ = 0;
     std::unordered_map<int, Vector> columns_;
     size_t max_columns_ = 0;
-    int bordered_steps_ = 0, factorized_steps_ = 0, columns_computed_ = 0;
-    double column_seconds_ = 0;   // running mean time of one cached column (two solves with A)
-    double factor_seconds_ = -1;  // running mean time of a factorised step (< 0: none yet)
+    int bordered_steps_ = 0, factorized_steps_ = 0, columns_computed_ = 0, refinement_rounds_ = 0;
+    double column_total_seconds_ = 0, factor_total_seconds_ = 0;  // reported, never decided on
+    double a_factor_nonzeros_ = 0;                      // CHOLMOD's lnz of A's factor
+    double k_factor_flops_ = 0, k_factor_nonzeros_ = 0;  // of K's, once analysed
 };
 
 }  // namespace madcones::control

@@ -11,6 +11,8 @@
 // An index with a = 0 has its (Bᵀδφ) fixed (= r_control/b); that is also how the engine
 // grounds the kernel mode of a singular A (a = 0, b = 1, r_control = 0 at one index).
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/control_problem.hpp"
 
@@ -33,6 +35,9 @@ public:
     virtual std::string name() const = 0;
     virtual void setup(const ControlProblem& problem) = 0;
     virtual NewtonStep solve(const NewtonSystem& system) = 0;
+    // What the backend did since its last setup(), as named counts (steps by path, columns,
+    // refinement rounds …) for benchmarks and the results file; empty if it has nothing to say.
+    virtual std::vector<std::pair<std::string, double>> counters() const { return {}; }
 };
 
 }  // namespace madcones::control

@@ -355,6 +355,7 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     result.phi = std::move(x.phi);
     result.mu = std::move(x.mu);
     result.certificate = certify(problem, result.u, result.phi, result.mu);
+    result.backend_counters = backend.counters();
     result.seconds = seconds_since(t0);
     return result;
 }

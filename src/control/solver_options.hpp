@@ -2,6 +2,7 @@
 // Options, per-iteration records and results of a Moreau–Yosida + semismooth Newton solve.
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/certificate.hpp"
@@ -56,6 +57,7 @@ struct SolveResult {
     double solve_seconds = 0;  // part of `seconds` spent in the backend
     bool converged = false;
     std::string backend;
+    std::vector<std::pair<std::string, double>> backend_counters;  // LinearSolverBackend::counters()
 };
 
 // Warm start (e.g. from a coarser level); empty vectors mean zero.

@@ -3,6 +3,7 @@
 // and without a kernel, both paths of the low-rank backend (bordered and factorised) must give
 // the CHOLMOD backend's step; and whole solves agree.
 #include <catch2/catch.hpp>
+#include <limits>
 #include <random>
 
 #include "control/cholmod_backend.hpp"
@@ -63,6 +64,7 @@ TEST_CASE("lowrank backend: each step equals the CHOLMOD step, bordered and fact
         for (const bool force_factorized : {false, true}) {
             LowRankOptions o;
             if (force_factorized) o.max_bordered = -1;
+            else o.column_investment = std::numeric_limits<double>::infinity();  // never priced out
             LowRankBackend lowrank(o);
             lowrank.setup(p);
             const NewtonSystem s = random_system(rng, n, mix.regularized, mix.fixed, mix.gamma);
@@ -70,8 +72,10 @@ TEST_CASE("lowrank backend: each step equals the CHOLMOD step, bordered and fact
                                 << (force_factorized ? ", factorised path" : ", bordered path"));
             const NewtonStep want = reference.solve(s), got = lowrank.solve(s);
             CHECK(lowrank.bordered_steps() == (force_factorized ? 0 : 1));
-            CHECK(relative_difference(got.dphi, want.dphi) <= 1e-8);
-            CHECK(relative_difference(got.du, want.du) <= 1e-8);
+            // 1e-10 rather than round-off: the bordered system loses digits at tiny γ that the
+            // refinement rounds only partly recover (without them: 1e-8).
+            CHECK(relative_difference(got.dphi, want.dphi) <= 1e-10);
+            CHECK(relative_difference(got.du, want.du) <= 1e-10);
             // δμ = b δφ − r_control amplifies δφ's round-off by b = 1/γ (both backends alike).
             const double amplified = 1e-12 * s.b.maxCoeff() * want.dphi.lpNorm<Eigen::Infinity>();
             CHECK((got.dmu - want.dmu).lpNorm<Eigen::Infinity>() <=

@@ -165,6 +165,7 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     f.set_attribute("/timings", "linear_solves", static_cast<std::int64_t>(r.solve.linear_solves));
     f.set_attribute("/timings", "reoptimization_linear_solves", static_cast<std::int64_t>(r.reoptimization_linear_solves));
     f.set_attribute("/timings", "backend", r.solve.backend);
+    for (const auto& [name, v] : r.solve.backend_counters) f.set_attribute("/timings", "backend_" + name, v);
     f.close();
 }
 
