@@ -4,6 +4,7 @@
 #include <cmath>
 #include <iostream>
 
+#include "apps/common/cli_util.hpp"
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
 #include "control/petsc_session.hpp"
@@ -11,30 +12,8 @@
 
 using namespace madcones;
 
-namespace {
-std::string join(const std::vector<std::string>& v) {
-    std::string s;
-    for (const auto& x : v) {
-        if (!s.empty()) s += '|';
-        s += x;
-    }
-    return s;
-}
-
-// CLI11 validator: a finite number > 0 (rejects NaN and inf, which CLI11's ranges accept).
-const auto PositiveFinite = CLI::Validator(
-    [](std::string& s) -> std::string {
-        try {
-            size_t used = 0;
-            const double v = std::stod(s, &used);
-            if (used != s.size() || !std::isfinite(v) || v <= 0) return "must be a finite number > 0, got " + s;
-        } catch (...) {
-            return "must be a finite number > 0, got " + s;
-        }
-        return {};
-    },
-    "POSITIVE");
-}  // namespace
+using app::join;
+using app::PositiveFinite;
 
 int main(int argc, char** argv) {
     app::RunOptions o;

@@ -1,5 +1,5 @@
 #pragma once
-// Locating the madcones-render helper next to the executable and quoting for std::system.
+// Locating helper scripts (madcones-render, madcones-study-plot) next to the executable and quoting for std::system.
 #include <filesystem>
 #include <string>
 #include <unistd.h>
@@ -12,14 +12,16 @@ inline std::string shell_quote(const std::string& s) {
     return out + "'";
 }
 
-// madcones-render in the directory of the running executable, or "" if absent.
-inline std::string render_tool_path() {
+// A helper program in the directory of the running executable, or "" if absent.
+inline std::string helper_tool_path(const std::string& name) {
     char buf[4096];
     const ssize_t len = ::readlink("/proc/self/exe", buf, sizeof buf - 1);
     if (len <= 0) return {};
     buf[len] = '\0';
-    const auto tool = std::filesystem::path(buf).parent_path() / "madcones-render";
+    const auto tool = std::filesystem::path(buf).parent_path() / name;
     return std::filesystem::exists(tool) ? tool.string() : std::string();
 }
+
+inline std::string render_tool_path() { return helper_tool_path("madcones-render"); }
 
 }  // namespace madcones::app

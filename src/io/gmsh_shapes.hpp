@@ -4,6 +4,8 @@
 // is oriented: closed surfaces with outward normals, flat ones with normal +z. All shapes
 // are centred at the origin; Gmsh's meshing is deterministic, so equal arguments give
 // equal meshes.
+#include <vector>
+
 #include "fem/surface_mesh.hpp"
 
 namespace madcones::io {
@@ -17,5 +19,20 @@ fem::SurfaceMesh generate_rectangle(double lx, double ly, double h);
 // Torus about the z axis: R from the axis to the tube centre, r the tube radius
 // (genus 1, closed, chi = 0). Requires 0 < r < R.
 fem::SurfaceMesh generate_torus(double R, double r, double h);
+// The part of the sphere of the given radius within polar angle cap_angle of the north pole
+// (0 < cap_angle < π): one boundary loop, the circle z = radius·cos(cap_angle); normal outward.
+fem::SurfaceMesh generate_sphere_cap(double radius, double cap_angle, double h);
+// Two tori of generate_torus(R, r, ·) centred at x = ±1.1 R, fused by OCC (genus 2, closed,
+// chi = -2), with creases along the intersection curves. Needs 2.2 R < 2 (R + r), i.e. r > 0.1 R.
+fem::SurfaceMesh generate_double_torus(double R, double r, double h);
+
+// Smooth bump z = height · exp(−|(x, y) − centre|² / (2 width²)).
+struct GaussianBump {
+    double x = 0, y = 0, height = 0, width = 1;
+};
+double bump_height(const std::vector<GaussianBump>& bumps, double x, double y);
+// generate_disk(radius, h) with every vertex lifted to z = Σ bumps (a curved disc: a graph
+// over the flat one, so validity and the +z orientation carry over).
+fem::SurfaceMesh generate_bumpy_disk(double radius, const std::vector<GaussianBump>& bumps, double h);
 
 }  // namespace madcones::io

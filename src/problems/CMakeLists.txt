@@ -18,3 +18,4 @@ add_library(problems
 target_include_directories(problems PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(problems PUBLIC control fem io)
 target_link_libraries(problems PRIVATE OpenMeshCore OpenMeshTools)
+add_subdirectory(study)

@@ -1,0 +1,19 @@
+#pragma once
+// The solver options of `madcones` that a study applies to every solve.
+#include <string>
+
+namespace madcones::problems::study {
+
+struct StudySolverOptions {
+    std::string variant = "auto";  // variant_factory.hpp names
+    std::string backend = "auto";  // control::backend_names() or "auto"
+    double lambda = 0.5;           // on the unit-area mesh
+    int steps = 10;                // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
+    bool stage2_only = false;
+    bool multires = false;
+    int multires_levels = 4;
+    double cone_tolerance = 1e-12;
+    bool reoptimize = true;
+};
+
+}  // namespace madcones::problems::study
