@@ -2,6 +2,7 @@
 """madcones-study-plot: plots of a madcones study file (HDF5, format madcones-study, version 1).
 
   madcones-study-plot STUDY.h5 [--iterations-png FILE] [--energy-png FILE] [--cones-png FILE]
+                     [--regularizers-png FILE]
 
 Mode "levels" (mesh-independence study):
   iterations: Stage II iterations, total linear solves and the largest Newton step count of
@@ -11,7 +12,13 @@ Mode "levels" (mesh-independence study):
 Mode "lambda" (λ sweep):
   cones:      raw and final cone counts against λ, and the final energy and total cone angle
               against λ (the paper's Figs. 13–14).
-Default file names: STUDY without ".h5" + ".iterations.png" / ".energy.png" / ".cones.png".
+Mode "regularizers" (Fig. 8):
+  regularizers: the two tessellations (rows) × measure norm and L¹ function (columns): the
+              surface seen from one direction (front-facing triangles, depth-sorted, so exact on
+              convex surfaces), every vertex carrying curvature drawn as a dot, area ∝ |μ|,
+              red positive, blue negative; the panel title has the measured numbers.
+Default file names: STUDY without ".h5" + ".iterations.png" / ".energy.png" / ".cones.png" /
+".regularizers.png".
 Needs Debian's python3-h5py and python3-matplotlib.
 """
 import argparse
@@ -129,12 +136,86 @@ def plot_cones(f, s, path):
     plt.close(fig)
 
 
+def view_frame(direction):
+    d = np.asarray(direction, float)
+    d /= np.linalg.norm(d)
+    right = np.cross([0.0, 0.0, 1.0], d)
+    right /= np.linalg.norm(right)
+    up = np.cross(d, right)
+    return d, right, up
+
+
+def draw_surface(ax, g, view, right, up):
+    """Front-facing triangles of g's mesh, far to near, shaded by their facing ratio."""
+    from matplotlib.collections import PolyCollection
+
+    x = g["mesh/positions"][...]
+    t = g["mesh/triangles"][...]
+    a, b, c = x[t[:, 0]], x[t[:, 1]], x[t[:, 2]]
+    n = np.cross(b - a, c - a)
+    n /= np.linalg.norm(n, axis=1)[:, None]
+    facing = n @ view
+    front = facing > 0
+    depth = ((a + b + c) / 3 @ view)[front]
+    order = np.argsort(depth)
+    p2 = np.stack([x @ right, x @ up], axis=1)
+    polys = p2[t[front][order]]
+    shade = 0.55 + 0.4 * facing[front][order]
+    ax.add_collection(PolyCollection(polys, facecolors=np.stack([shade] * 3, axis=1), edgecolors=(0, 0, 0, 0.12),
+                                     linewidths=0.2))
+    # Vertices on the visible side: those of at least one front-facing triangle.
+    visible = np.zeros(len(x), bool)
+    visible[t[front].ravel()] = True
+    return p2, visible
+
+
+def plot_regularizers(f, s, path):
+    view, right, up = view_frame([1.0, 0.75, 0.55])
+    names = {"measure_norm": "measure norm", "l1_function": "L¹ function (naive)"}
+    k = int(f.attrs["concentration_k"])
+    nt = int(f.attrs["tessellations"])
+    fig, axes = plt.subplots(nt, 2, figsize=(9, 4.3 * nt))
+    axes = np.atleast_2d(axes)
+    for t in range(nt):
+        for c, key in enumerate(["measure_norm", "l1_function"]):
+            ax = axes[t, c]
+            g = f["tessellation_%d/%s" % (t, key)]
+            p2, visible = draw_surface(ax, g, view, right, up)
+            cones = g["cones_raw"][...]
+            v = cones["vertex"]
+            mu = cones["angle"]
+            show = visible[v]
+            # Dot area ∝ |μ|, the same scale in every panel: a π/2 cone is a dot of 120 pt².
+            ax.scatter(p2[v[show], 0], p2[v[show], 1], s=np.maximum(120 * np.abs(mu[show]) / (np.pi / 2), 2.0),
+                       c=np.where(mu[show] > 0, "red", "blue"), edgecolors="black", linewidths=0.3, zorder=3)
+            ax.set_aspect("equal")
+            ax.autoscale_view()
+            ax.set_xticks([])
+            ax.set_yticks([])
+            a = g.attrs
+            title = "%s, tessellation %d (%d V)\n%d vertices carry μ, %d clusters, top %d: %.0f%%\nenergy %.4g, objective %.5g" % (
+                names[key], t, a["vertices"], a["support"], a["clusters"], k, 100 * a["concentration"],
+                a["energy_raw"], a["objective"])
+            if t > 0 and "raw_matching" in g:
+                m = g["raw_matching"][...]
+                title += "\nmatched to tess. 0: max %.2f h, max |Δμ| %.2g" % (np.nanmax(m["match_distance_over_h"]),
+                                                                          np.nanmax(np.abs(m["angle_difference"])))
+            ax.set_title(title, fontsize=8)
+    a = f.attrs
+    fig.suptitle("%s (%s), λ = %g: where the curvature μ sits (dot area ∝ |μ|; red > 0, blue < 0)" % (
+        os.path.basename(a["source"]), a["source_kind"], a["lambda"]), fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def main():
     ap = argparse.ArgumentParser(description="plots of a madcones-study file")
     ap.add_argument("study")
     ap.add_argument("--iterations-png")
     ap.add_argument("--energy-png")
     ap.add_argument("--cones-png")
+    ap.add_argument("--regularizers-png")
     a = ap.parse_args()
     base = a.study[:-3] if a.study.endswith(".h5") else a.study
     with h5py.File(a.study, "r") as f:
@@ -146,6 +227,8 @@ def main():
             plot_energy(f, s, a.energy_png or base + ".energy.png")
         elif f.attrs["mode"] == "lambda":
             plot_cones(f, s, a.cones_png or base + ".cones.png")
+        elif f.attrs["mode"] == "regularizers":
+            plot_regularizers(f, s, a.regularizers_png or base + ".regularizers.png")
         else:
             sys.exit("madcones-study-plot: %s: unknown mode %s" % (a.study, f.attrs["mode"]))
     return 0

@@ -1,6 +1,7 @@
 // madcones-study: research workflows over the cone solver (doc/study.md). Mode "levels": the
 // same cone problem on a hierarchy of meshes (a mesh-independence study); mode "lambda": one
-// mesh, a list of λ. Thin front end: parses options, runs the library's study and writes the
+// mesh, a list of λ; mode "regularizers": measure norm against the L¹-function norm on two
+// tessellations of one surface (Fig. 8). Thin front end: parses options, runs the library's study and writes the
 // study file and its plots.
 #include <CLI/CLI.hpp>
 #include <algorithm>
@@ -19,6 +20,7 @@
 #include "problems/cones/variant_factory.hpp"
 #include "problems/study/lambda_sweep.hpp"
 #include "problems/study/level_study.hpp"
+#include "problems/study/regularizer_comparison.hpp"
 #include "problems/study/study_file.hpp"
 #include "problems/study/study_table.hpp"
 
@@ -268,11 +270,74 @@ int run_sweep(const SweepOptions& so, const CommonOptions& co) {
     return converged ? 0 : 3;
 }
 
+// Two tessellations: two Gmsh sizes, or one mesh (Gmsh or input) and its midpoint refinement.
+void check_regularizers_options(const LevelsOptions& lo) {
+    if (lo.geometry.empty() == lo.mesh.empty())
+        throw CLI::ValidationError("regularizers", "give exactly one of --geometry and --mesh");
+    if (!lo.mesh.empty()) {
+        if (!lo.sizes.empty() || lo.size > 0) throw CLI::ValidationError("--sizes", "--sizes/--size need --geometry");
+        return;
+    }
+    if (lo.sizes.empty() == !(lo.size > 0))
+        throw CLI::ValidationError("--geometry", "needs exactly one of --sizes H1,H2 and --size H");
+    if (!lo.sizes.empty() && (lo.sizes.size() != 2 || !(lo.sizes[1] < lo.sizes[0])))
+        throw CLI::ValidationError("--sizes", "needs two sizes, coarsest first");
+}
+
+int run_regularizers(LevelsOptions lo, const CommonOptions& co) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!co.output_prefix.empty()) io::OutputSet::check_writable(co.output_prefix + ".h5");
+    study::StudyProvenance p{kVersion, kGitHash, co.command_line, now_iso8601(), "", "", "", ""};
+    if (lo.sizes.empty()) lo.refinements = 1;
+    std::vector<study::StudyLevel> tessellations = build_levels(lo, co, p);
+    for (auto r : study::kComparedRegularizers) study::check_options_fit(tessellations.front().mesh, study::options_for(r, co.solver));
+    if (!co.quiet)
+        std::fprintf(stderr, "madcones-study: measure norm against L¹ function on 2 tessellations of %s (%s), λ = %g\n",
+                     p.source.c_str(), p.source_kind.c_str(), co.solver.lambda);
+    const auto progress = [&](int t, study::ComparedRegularizer reg, const study::SolveRecord* r) {
+        if (co.quiet) return;
+        if (!r)
+            std::fprintf(stderr, "  tessellation %d  %-12s  solving …\n", t, study::regularizer_key(reg).c_str());
+        else
+            std::fprintf(stderr, "%s\n", study::format_comparison_line(t, reg, *r).c_str());
+    };
+    const study::RegularizerComparison result = study::run_regularizer_comparison(std::move(tessellations), co.solver, progress);
+    std::vector<std::filesystem::path> files;
+    if (!co.output_prefix.empty()) {
+        io::OutputSet out;
+        const auto h5 = out.stage(co.output_prefix + ".h5");
+        study::write_regularizer_comparison(h5, result, co.solver, p);
+        if (co.pictures) {
+            const auto png = out.stage(co.output_prefix + ".regularizers.png");
+            const std::string tool = app::helper_tool_path("madcones-study-plot");
+            const std::string cmd = app::shell_quote(tool) + " " + app::shell_quote(h5.string()) + " --regularizers-png " +
+                                    app::shell_quote(png.string()) + " > /dev/null";
+            if (tool.empty() || std::system(cmd.c_str()) != 0) {
+                std::cerr << "madcones-study: warning: plots not drawn ("
+                          << (tool.empty() ? std::string("madcones-study-plot not found") : cmd)
+                          << "); use --no-pictures to skip them\n";
+                out.unstage(png);
+            }
+        }
+        out.commit();
+        files = out.committed();
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    std::printf("madcones-study regularizers: %s (%s), λ = %g\n", p.source.c_str(), p.source_kind.c_str(), co.solver.lambda);
+    std::printf("%s", study::format_comparison_table(result).c_str());
+    std::printf("  time        %.2f s in all\n", seconds);
+    for (const auto& f : files) std::printf("  wrote       %s\n", f.c_str());
+    bool converged = true;
+    for (const auto& runs : result.runs)
+        for (const auto& run : runs) converged = converged && run.record.converged;
+    return converged ? 0 : 3;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
     // CLI11 would only say "A subcommand is required" for a misspelt mode.
-    const std::vector<std::string> modes{"levels", "lambda"};
+    const std::vector<std::string> modes{"levels", "lambda", "regularizers"};
     if (argc > 1 && argv[1][0] != '-' && std::find(modes.begin(), modes.end(), argv[1]) == modes.end()) {
         std::cerr << "madcones-study: error: unknown mode '" << argv[1] << "' (modes: " << app::join(modes)
                   << "; see madcones-study --help)\n";
@@ -327,10 +392,44 @@ int main(int argc, char** argv) {
         ->required();
     add_solver_options(*sweep, co.solver, false);
     add_output_options(*sweep, co);
+    LevelsOptions ro;
+    CLI::App* regs = cli.add_subcommand("regularizers", "Fig. 8: measure norm against the L¹-function norm on two tessellations");
+    regs->footer(
+        "Examples:\n"
+        "  madcones-study regularizers --geometry rounded-cube --sizes 0.1,0.07 --output out/fig8\n"
+        "  madcones-study regularizers --geometry rounded-cube --size 0.1 --output out/fig8-nested\n"
+        "  madcones-study regularizers --mesh cow.off --output out/cow-fig8\n"
+        "Tessellations: two Gmsh meshes (--sizes), or one mesh and its midpoint refinement (--size, projected\n"
+        "onto the exact surface unless --no-projection; --mesh: left flat). Closed surfaces only. The measure\n"
+        "norm is variant 'closed' with --backend; the L¹ function is variant 'l1-foil' on the unreduced backend.\n"
+        "Exit status: 0 success, 1 error, 2 invalid options, 3 some solve did not converge (file written).");
+    regs->add_option("-g,--geometry", ro.geometry, "Gmsh geometry: " + app::join(study::study_geometry_names()))
+        ->check(CLI::IsMember(study::study_geometry_names()));
+    regs->add_option("-m,--mesh", ro.mesh, "input mesh (.obj .off .ply .stl .msh); the second tessellation is its midpoint refinement");
+    regs->add_option("--sizes", ro.sizes, "two Gmsh target edge lengths, coarsest first")->delimiter(',')->check(app::PositiveFinite);
+    regs->add_option("--size", ro.size, "Gmsh target edge length; the second tessellation is its midpoint refinement")
+        ->check(app::PositiveFinite);
+    regs->add_flag_callback("--no-projection", [&ro] { ro.project = false; }, "--size: keep new midpoints on the flat triangles");
+    regs->add_option("-l,--lambda", co.solver.lambda, "sparsity weight λ > 0 on the unit-area mesh")
+        ->check(app::PositiveFinite)
+        ->capture_default_str();
+    {
+        std::vector<std::string> backends = control::backend_names();
+        backends.insert(backends.begin(), "auto");
+        regs->add_option("-b,--backend", co.solver.backend, "linear solver of the measure norm: " + app::join(backends))
+            ->check(CLI::IsMember(backends))
+            ->capture_default_str();
+    }
+    regs->add_option("-s,--steps", co.solver.steps, "Moreau–Yosida steps N: γ = 10⁰ … 10⁻ᴺ")->check(CLI::Range(0, 30))->capture_default_str();
+    regs->add_option("--cone-tolerance", co.solver.cone_tolerance, "|μ| above this is in the support")
+        ->check(app::PositiveFinite)
+        ->capture_default_str();
+    add_output_options(*regs, co);
     try {
         cli.parse(argc, argv);
         if (levels->parsed()) check_levels_options(lo);
         if (sweep->parsed()) check_sweep_options(so);
+        if (regs->parsed()) check_regularizers_options(ro);
     } catch (const CLI::CallForHelp& e) {
         return cli.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
@@ -343,6 +442,7 @@ int main(int argc, char** argv) {
         // PETSc reads its options from PETSC_OPTIONS here (no "--" pass-through in the study app).
         std::unique_ptr<control::PetscSession> petsc;
         if (co.solver.backend == "petsc") petsc = std::make_unique<control::PetscSession>();
+        if (regs->parsed()) return run_regularizers(ro, co);
         return levels->parsed() ? run_levels(lo, co) : run_sweep(so, co);
     } catch (const std::exception& e) {
         std::cerr << "madcones-study: error: " << e.what() << "\n";

@@ -1,7 +1,7 @@
 # The generic measure-space optimal control engine. Knows nothing of meshes or cones; depends
 # on no other project module (only Eigen, CHOLMOD and PETSc).
 add_library(control
-  regularizer.cpp
+  regularizer.cpp elastic_net.cpp
   control_problem.cpp
   active_set.cpp
   certificate.cpp

@@ -130,6 +130,11 @@ fem::SurfaceMesh generate_double_torus(double R, double r, double h) {
     });
 }
 
+fem::SurfaceMesh generate_cube(double side, double h) {
+    require_size("generate_cube", side, h);
+    return generate("cube", h, true, [&] { gmsh::model::occ::addBox(-side / 2, -side / 2, -side / 2, side, side, side); });
+}
+
 double bump_height(const std::vector<GaussianBump>& bumps, double x, double y) {
     double z = 0;
     for (const auto& b : bumps)

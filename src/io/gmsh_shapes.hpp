@@ -26,6 +26,10 @@ fem::SurfaceMesh generate_sphere_cap(double radius, double cap_angle, double h);
 // chi = -2), with creases along the intersection curves. Needs 2.2 R < 2 (R + r), i.e. r > 0.1 R.
 fem::SurfaceMesh generate_double_torus(double R, double r, double h);
 
+// Cube of the given side (genus 0, chi = 2): its eight corners are mesh vertices carrying all
+// the curvature, π/2 each; faces and edges are flat (zero angle defect).
+fem::SurfaceMesh generate_cube(double side, double h);
+
 // Smooth bump z = height · exp(−|(x, y) − centre|² / (2 width²)).
 struct GaussianBump {
     double x = 0, y = 0, height = 0, width = 1;

@@ -3,6 +3,7 @@ add_executable(test_study
   test_levels.cpp
   test_matching_rates.cpp
   test_level_study.cpp
+  test_regularizer_comparison.cpp
 )
 target_link_libraries(test_study PRIVATE study io test_main)
 catch_discover_tests(test_study PROPERTIES LABELS study)

@@ -177,3 +177,39 @@ TEST_CASE("a small lambda sweep writes its file and plot, with fewer cones for l
     expect_refusal("lambda --geometry torus --size 0.3 --lambdas 0.1 --lambda 0.2" + out, "--lambda", bad, 2);
     fs::remove_all(dir);
 }
+
+TEST_CASE("the regularizers mode (Fig. 8) writes its file and picture, the measure norm sparser than L1", "[app][study][fig8]") {
+    const fs::path dir = fresh_dir("madcones_study_fig8");
+    const std::string prefix = (dir / "cube").string();
+    const Run r = run("regularizers --geometry cube --sizes 0.3,0.2 --output " + prefix);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(fs::exists(prefix + ".h5"));
+    CHECK(fs::exists(prefix + ".regularizers.png"));
+    for (const char* s : {"tessellation 0", "tessellation 1", "measure_norm", "l1_function", "solving"})
+        CHECK(r.err.find(s) != std::string::npos);
+    for (const char* s : {"support", "clusters", "top8", "radius/h", "max_d/h", "wrote"}) CHECK(r.out.find(s) != std::string::npos);
+    // The documented layout, read back with h5py: 8 isolated corner cones on both meshes, the
+    // L¹ function on several times as many vertices (measured 7×).
+    const std::string check = "/usr/bin/python3 -c \"import h5py, sys, numpy as np; f = h5py.File(sys.argv[1], 'r'); "
+                              "assert f.attrs['mode'] == 'regularizers' and f.attrs['tessellations'] == 2; "
+                              "s = f['/summary'][...]; assert len(s) == 4; "
+                              "m = s[s['regularizer'] == 0]; l = s[s['regularizer'] == 1]; "
+                              "assert list(m['support']) == [8, 8], m['support']; "
+                              "assert all(l['support'] >= 4 * m['support']), l['support']; "
+                              "assert m['max_match_distance_over_h'][1] < 0.5; "
+                              "g = f['/tessellation_1/measure_norm']; assert g.attrs['support'] == len(g['cones_raw']); "
+                              "assert len(g['raw_matching']) == 8; assert len(g['top_fraction']) == 8; "
+                              "assert g['mesh/positions'].shape[1] == 3\" " +
+                              prefix + ".h5";
+    CHECK(std::system(check.c_str()) == 0);
+    const fs::path bad = dir / "bad";
+    fs::create_directories(bad);
+    const std::string out = " --output " + (bad / "s").string();
+    expect_refusal("regularizers --geometry cube --sizes 0.3" + out, "two sizes", bad, 2);
+    expect_refusal("regularizers --geometry cube --sizes 0.2,0.3" + out, "two sizes", bad, 2);
+    expect_refusal("regularizers --geometry cube" + out, "--sizes", bad, 2);
+    expect_refusal("regularizers --sizes 0.3,0.2" + out, "exactly one of --geometry and --mesh", bad, 2);
+    expect_refusal("regularizers --geometry sphere-cap --sizes 0.5,0.4" + out, "closed", bad, 1);
+    fs::remove_all(dir);
+}

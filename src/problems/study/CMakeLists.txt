@@ -8,6 +8,7 @@ add_library(study
   solve_mesh.cpp
   level_study.cpp
   lambda_sweep.cpp
+  regularizer_comparison.cpp
   study_file.cpp
   study_table.cpp
 )

@@ -247,4 +247,112 @@ void write_lambda_sweep(const std::filesystem::path& path, const LambdaSweep& sw
     f.close();
 }
 
+void write_regularizer_comparison(const std::filesystem::path& path, const RegularizerComparison& c,
+                                  const StudySolverOptions& o, const StudyProvenance& p) {
+    io::Hdf5File f = io::Hdf5File::create(path);
+    write_common_attributes(f, "regularizers", o, p);
+    f.set_attribute("/", "tessellations", I(c.tessellations.size()));
+    f.set_attribute("/", "variant", "closed (measure norm), l1-foil (L¹ function)");
+    if (!c.runs.empty()) f.set_attribute("/", "backend", c.runs.front()[0].record.backend);
+    f.set_attribute("/", "concentration_k", I(c.concentration_k));
+    std::vector<int> tess, reg, vertices, support, clusters, cones_final, converged;
+    std::vector<double> h, angle, conc, top1, radius, energy, energy_final, objective, max_match, mean_match, max_dangle,
+        gap, rgap, seconds;
+    for (size_t t = 0; t < c.runs.size(); ++t) {
+        const std::string tg = "/tessellation_" + std::to_string(t);
+        f.create_group(tg);
+        f.set_attribute(tg, "target_h", c.tessellations[t].target_h);
+        f.set_attribute(tg, "refinements", I(c.tessellations[t].refinements));
+        for (size_t k = 0; k < kComparedRegularizers.size(); ++k) {
+            const RegularizerRun& run = c.runs[t][k];
+            const SolveRecord& r = run.record;
+            const std::string g = tg + "/" + regularizer_key(run.regularizer);
+            write_record(f, g, r);
+            const SupportSummary& s = run.support;
+            f.set_attribute(g, "regularizer", regularizer_key(run.regularizer));
+            f.set_attribute(g, "support", I(s.support));
+            f.set_attribute(g, "clusters", I(s.clusters));
+            f.set_attribute(g, "total_angle_over_pi", s.total_angle / kPi);
+            f.set_attribute(g, "concentration", top_fraction(s, c.concentration_k));
+            f.set_attribute(g, "max_cluster_radius", s.max_cluster_radius);
+            f.set_attribute(g, "max_cluster_radius_over_h", s.max_cluster_radius / r.h_mean);
+            f.write_dataset(g + "/top_fraction", s.top_fraction);
+            double dmax = kNaN, dsum = 0, amax = kNaN;
+            int matched = 0;
+            if (!run.raw_matches.empty()) {
+                std::vector<int> vertex, nearest;
+                std::vector<double> distance, over_h;
+                for (size_t i = 0; i < run.raw_matches.size(); ++i) {
+                    const ConeMatch& m = run.raw_matches[i];
+                    vertex.push_back(r.raw_cones[i].vertex);
+                    nearest.push_back(m.nearest);
+                    distance.push_back(m.nearest >= 0 ? m.distance : kNaN);
+                    over_h.push_back(m.nearest >= 0 ? m.distance / r.h_mean : kNaN);
+                    if (m.nearest < 0) continue;
+                    ++matched;
+                    dsum += m.distance;
+                    dmax = std::isnan(dmax) ? m.distance : std::max(dmax, m.distance);
+                    const double da = std::abs(run.angle_differences[i]);
+                    amax = std::isnan(amax) ? da : std::max(amax, da);
+                }
+                f.write_table(g + "/raw_matching", {{"vertex", vertex},
+                                                    {"matched", nearest},
+                                                    {"match_distance", distance},
+                                                    {"match_distance_over_h", over_h},
+                                                    {"angle_difference", run.angle_differences}});
+            }
+            tess.push_back(static_cast<int>(t));
+            reg.push_back(static_cast<int>(run.regularizer));
+            vertices.push_back(r.unit_mesh.num_vertices());
+            h.push_back(r.h_mean);
+            support.push_back(s.support);
+            clusters.push_back(s.clusters);
+            cones_final.push_back(static_cast<int>(r.final_cones.size()));
+            angle.push_back(s.total_angle / kPi);
+            conc.push_back(top_fraction(s, c.concentration_k));
+            top1.push_back(top_fraction(s, 1));
+            radius.push_back(s.max_cluster_radius / r.h_mean);
+            energy.push_back(r.energy_raw);
+            energy_final.push_back(r.energy_final);
+            objective.push_back(r.objective);
+            max_match.push_back(std::isnan(dmax) ? kNaN : dmax / r.h_mean);
+            mean_match.push_back(matched ? dsum / matched / r.h_mean : kNaN);
+            max_dangle.push_back(amax);
+            gap.push_back(r.duality_gap);
+            rgap.push_back(r.relative_gap);
+            converged.push_back(r.converged);
+            seconds.push_back(r.seconds);
+        }
+    }
+    f.write_table("/summary", {{"tessellation", tess},
+                               {"regularizer", reg},
+                               {"vertices", vertices},
+                               {"h_mean", h},
+                               {"support", support},
+                               {"clusters", clusters},
+                               {"cones_final", cones_final},
+                               {"total_angle_over_pi", angle},
+                               {"concentration", conc},
+                               {"top1_fraction", top1},
+                               {"max_cluster_radius_over_h", radius},
+                               {"energy_raw", energy},
+                               {"energy_final", energy_final},
+                               {"objective", objective},
+                               {"max_match_distance_over_h", max_match},
+                               {"mean_match_distance_over_h", mean_match},
+                               {"max_angle_difference", max_dangle},
+                               {"duality_gap", gap},
+                               {"relative_duality_gap", rgap},
+                               {"converged", converged},
+                               {"seconds", seconds}});
+    f.set_attribute("/summary", "regularizer_names", "0 = measure_norm (variant closed), 1 = l1_function (variant l1-foil)");
+    f.set_attribute("/summary", "concentration_k", I(c.concentration_k));
+    f.set_attribute("/summary", "description",
+                    "one row per (tessellation, regularizer); support: vertices with |mu| > cone_tolerance in the "
+                    "convex optimum; concentration: share of sum |mu| in the concentration_k largest entries; "
+                    "*_over_h: in mean edge lengths of that tessellation; match columns: raw cones of tessellation 1 "
+                    "against those of tessellation 0 for the same regularizer (NaN on tessellation 0)");
+    f.close();
+}
+
 }  // namespace madcones::problems::study

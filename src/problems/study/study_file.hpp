@@ -7,6 +7,7 @@
 
 #include "problems/study/lambda_sweep.hpp"
 #include "problems/study/level_study.hpp"
+#include "problems/study/regularizer_comparison.hpp"
 
 namespace madcones::problems::study {
 
@@ -26,5 +27,10 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
 // Mode "lambda": groups /lambda_0, /lambda_1, … (as /level_k) and a /summary table per λ.
 void write_lambda_sweep(const std::filesystem::path& path, const LambdaSweep& sweep, const StudySolverOptions& options,
                         const StudyProvenance& provenance);
+
+// Mode "regularizers" (Fig. 8): /tessellation_t/{measure_norm,l1_function} (each as /level_k,
+// plus the support summary) and a /summary table per (tessellation, regularizer).
+void write_regularizer_comparison(const std::filesystem::path& path, const RegularizerComparison& comparison,
+                                  const StudySolverOptions& options, const StudyProvenance& provenance);
 
 }  // namespace madcones::problems::study

@@ -56,7 +56,7 @@ fem::SurfaceProjection torus_projection(double R, double r) {
 }
 
 std::vector<std::string> study_geometry_names() {
-    return {"sphere", "sphere-cap", "bumpy-disc", "torus", "double-torus"};
+    return {"sphere", "sphere-cap", "bumpy-disc", "torus", "double-torus", "cube"};
 }
 
 StudyGeometry study_geometry(const std::string& name) {
@@ -77,6 +77,10 @@ StudyGeometry study_geometry(const std::string& name) {
         // No projection: near the fused crease the nearest torus is not the surface.
         return {name, "two tori R = 1, r = 0.4 centred at x = ±1.1, fused (genus 2)",
                 [](double h) { return io::generate_double_torus(kTorusR, kTorusr, h); }, {}, true};
+    if (name == "cube")
+        // No projection: midpoints of flat triangles stay on the cube.
+        return {name, "unit cube (all curvature at the 8 corners, π/2 each)",
+                [](double h) { return io::generate_cube(1.0, h); }, {}, true};
     std::string known;
     for (const auto& n : study_geometry_names()) known += (known.empty() ? "" : ", ") + n;
     throw std::invalid_argument("unknown geometry '" + name + "' (known: " + known + ")");

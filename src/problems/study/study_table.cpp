@@ -81,4 +81,43 @@ std::string format_sweep_table(const LambdaSweep& sweep) {
     return s;
 }
 
+std::string format_comparison_line(int t, ComparedRegularizer reg, const SolveRecord& r) {
+    return format("  tessellation %d  %-12s  %7d vertices  support %zu  energy %.8g  objective %.10g  gap %.1e  %.2f s%s", t,
+                  regularizer_key(reg).c_str(), r.unit_mesh.num_vertices(), r.raw_cones.size(), r.energy_raw, r.objective,
+                  r.duality_gap, r.seconds, r.converged ? "" : "  NOT CONVERGED");
+}
+
+std::string format_comparison_table(const RegularizerComparison& c) {
+    const int k = c.concentration_k;
+    std::string s = format("%4s %-12s %7s %8s %8s %8s %9s %9s %12s %14s %9s %9s %9s %9s\n", "tess", "regularizer", "V", "h",
+                           "support", "clusters", format("top%d", k).c_str(), "radius/h", "energy_raw", "objective",
+                           "max_d/h", "mean_d/h", "max_dφ", "gap");
+    for (size_t t = 0; t < c.runs.size(); ++t)
+        for (const auto& run : c.runs[t]) {
+            const auto& r = run.record;
+            double dmax = NAN, dsum = 0, amax = NAN;
+            int n = 0;
+            for (size_t i = 0; i < run.raw_matches.size(); ++i) {
+                const auto& m = run.raw_matches[i];
+                if (m.nearest < 0) continue;
+                dmax = std::isnan(dmax) ? m.distance : std::max(dmax, m.distance);
+                dsum += m.distance;
+                ++n;
+                const double da = std::abs(run.angle_differences[i]);
+                amax = std::isnan(amax) ? da : std::max(amax, da);
+            }
+            s += format("%4zu %-12s %7d %8.5f %8d %8d %9.4f %9.2f %12.8f %14.10f %9.2f %9.2f %9.2e %9.1e%s\n", t,
+                        regularizer_key(run.regularizer).c_str(), r.unit_mesh.num_vertices(), r.h_mean, run.support.support,
+                        run.support.clusters, top_fraction(run.support, k), run.support.max_cluster_radius / r.h_mean,
+                        r.energy_raw, r.objective, dmax / r.h_mean, n ? dsum / n / r.h_mean : NAN, amax, r.duality_gap,
+                        r.converged ? "" : "  NOT CONVERGED");
+        }
+    s += format("  support: vertices with |μ| > tolerance; top%d: share of Σ|μ| in the %d largest entries (%d = the\n"
+                "  measure norm's clusters on tessellation 0); radius/h: largest distance of a support vertex from its\n"
+                "  cluster's merged cone; max_d/h, mean_d/h, max_dφ: support of tessellation 1 matched by nearest point to\n"
+                "  that of tessellation 0 (distances in mean edge lengths of tessellation 1)\n",
+                k, k, k);
+    return s;
+}
+
 }  // namespace madcones::problems::study

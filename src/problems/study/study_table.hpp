@@ -5,6 +5,7 @@
 
 #include "problems/study/lambda_sweep.hpp"
 #include "problems/study/level_study.hpp"
+#include "problems/study/regularizer_comparison.hpp"
 
 namespace madcones::problems::study {
 
@@ -19,5 +20,10 @@ std::string format_level_line(int k, const SolveRecord& r);
 // One line per λ: cones raw/final, total angle, energies, objective, solves, seconds.
 std::string format_sweep_table(const LambdaSweep& sweep);
 std::string format_sweep_line(int k, const SolveRecord& r);
+
+// One line per (tessellation, regularizer): V, support, clusters, concentration, cluster radius,
+// energy, objective, matching across the tessellations; then the measure norm's verdict.
+std::string format_comparison_table(const RegularizerComparison& comparison);
+std::string format_comparison_line(int tessellation, ComparedRegularizer r, const SolveRecord& record);
 
 }  // namespace madcones::problems::study
