@@ -17,11 +17,16 @@
 //      from zero alone), iterations capped at --stage2-max-iterations, to measure what the
 //      continuation buys (paper §5.2: about 10×).
 //
+// A backend name with the suffix "+multires" (e.g. lowrank+multires) runs the same backend under
+// the coarse-to-fine solver (problems::solve_cones_multires, 4 levels). Every run's peak RSS is
+// measured on its own (VmHWM reset before it), and a last table compares each run's whole
+// solve_cones time with the eigen baseline and with one Cholesky of L (issue 6's yardsticks).
+//
 // Timings are medians over up to --reps repetitions (fewer if a measurement exceeds --budget
 // seconds in total; the count used is printed). Prints Markdown tables and one JSON line per
 // measurement (lines starting with '{').
 //
-//   bench_backends [--backends cholmod,eigen,petsc] [--lambda 0.5] [--reps 3] [--budget 60]
+//   bench_backends [--backends cholmod,eigen,petsc,lowrank,lowrank+multires] [--lambda 0.5] [--reps 3] [--budget 60]
 //                  [--stage2-max-vertices 20000] [--stage2-max-iterations 200] [--no-breakdown]
 //                  [--no-stage2] [--history] [MESH...]
 #include <Eigen/CholmodSupport>
@@ -46,6 +51,7 @@
 #include "fem/topology.hpp"
 #include "io/read_mesh.hpp"
 #include "problems/cones/cone_solver.hpp"
+#include "problems/cones/multires.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 using namespace madcones;
@@ -264,7 +270,17 @@ struct BackendRun {
     int cones = 0;
     std::string description;
     std::vector<std::pair<std::string, double>> counters;  // the backend's, convex solve
+    double peak_mib = 0;          // peak RSS during the run (first repetition)
+    int all_level_solves = 0;     // +multires: linear solves on every level (else = linear_solves)
 };
+
+// "lowrank+multires" → ("lowrank", true): the same backend under the coarse-to-fine solver.
+std::pair<std::string, bool> parse_run_name(const std::string& name) {
+    const std::string suffix = "+multires";
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
+        return {name.substr(0, name.size() - suffix.size()), true};
+    return {name, false};
+}
 
 std::string per_gamma_solves(const control::SolveResult& s) {
     // "γ=1:3 0.1:2 ... II:1": linear solves per stage.
@@ -288,7 +304,7 @@ std::string per_gamma_solves(const control::SolveResult& s) {
 
 int usage(const char* argv0) {
     std::fprintf(stderr,
-                 "usage: %s [--backends cholmod,eigen,petsc] [--lambda L] [--reps R] [--budget S]\n"
+                 "usage: %s [--backends cholmod,eigen,petsc,lowrank,lowrank+multires,…] [--lambda L] [--reps R] [--budget S]\n"
                  "          [--stage2-max-vertices N] [--stage2-max-iterations K] [--no-breakdown] [--no-stage2]\n"
                  "          [--history] [MESH...]\n",
                  argv0);
@@ -332,7 +348,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& b : backends) {
         try {
-            (void)control::make_backend(b);
+            (void)control::make_backend(parse_run_name(b).first);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "bench_backends: %s\n", e.what());
             return 2;
@@ -346,7 +362,7 @@ int main(int argc, char** argv) {
     std::printf("bench_backends: λ = %g, up to %d repetitions (budget %g s per measurement), load average %.2f\n",
                 lambda, reps, budget, bench::load_average());
 
-    std::string t_solve, t_breakdown, t_chol, t_order, t_stage2;  // Markdown table bodies
+    std::string t_solve, t_breakdown, t_chol, t_order, t_stage2, t_floor;  // Markdown table bodies
     int status = 0;
     char line[1024];
     for (const fs::path& path : meshes) {
@@ -395,11 +411,19 @@ int main(int argc, char** argv) {
             try {
                 double spent = 0;
                 for (int r = 0; r < reps && (r == 0 || spent < budget); ++r) {
-                    auto backend = control::make_backend(bname);
+                    const auto [backend_name, multires] = parse_run_name(bname);
+                    auto backend = control::make_backend(backend_name);
                     SetupTimer timed(*backend);
                     problems::ConeSolveOptions opt;
                     problems::ConeResult res;
-                    const double t = bench::time_once([&] { res = problems::solve_cones(*problem, timed, opt); });
+                    problems::MultiresReport levels;
+                    bench::reset_peak_rss();
+                    const double t = bench::time_once([&] {
+                        res = multires ? problems::solve_cones_multires(*problem, timed, opt, 4, &levels)
+                                       : problems::solve_cones(*problem, timed, opt);
+                    });
+                    if (r == 0) run.peak_mib = bench::peak_rss_since_reset_mib();
+                    run.all_level_solves = multires ? levels.total_linear_solves() : res.solve.linear_solves;
                     spent += t;
                     total.push_back(t);
                     conv.push_back(res.solve.seconds);
@@ -428,6 +452,7 @@ int main(int argc, char** argv) {
                                             h.num_positive, h.num_negative, h.changes, h.step_norm, h.step_length,
                                             h.solve_seconds, h.elapsed);
                         std::fflush(stdout);
+                        if (multires) std::printf("%s", levels.summary().c_str());
                         if (bname == "cholmod") cholmod_result = res.solve;
                     }
                 }
@@ -495,6 +520,7 @@ int main(int argc, char** argv) {
                 .add("seconds_ratio_vs_cholmod", ratio);
             if (!r.description.empty()) j.add("solver", r.description);
             for (const auto& [key, value] : r.counters) j.add(key, value);
+            j.add("peak_rss_mib", r.peak_mib).add("linear_solves_all_levels", r.all_level_solves);
             j.print();
         }
 
@@ -556,6 +582,33 @@ int main(int argc, char** argv) {
                           cl.flops, ck.flops, ordering_name(cl.ordering), cl.full(), cl.numeric(), ck.full(),
                           ck.numeric(), ck.full() / cl.full(), full / cl.full(), full / ck.full());
             t_chol += line;
+            // Issue 6's yardsticks for every run: speed-up over the eigen baseline and the total
+            // (solve_cones, post-processing included) over one Cholesky of L.
+            const BackendRun* eigen = nullptr;
+            for (const auto& r : runs)
+                if (r.ok && r.backend == "eigen") eigen = &r;
+            for (const auto& r : runs) {
+                if (!r.ok) continue;
+                char vs_eigen[32] = "–", rel_eigen[32] = "–";
+                if (eigen) {
+                    std::snprintf(vs_eigen, sizeof vs_eigen, "%.1f", eigen->total_seconds / r.total_seconds);
+                    std::snprintf(rel_eigen, sizeof rel_eigen, "%.1e", std::abs(r.objective - eigen->objective) / std::abs(eigen->objective));
+                }
+                std::snprintf(line, sizeof line, "| %s | %d | %s | %d | %d | %.3f | %s | %.4f | %.0f | %.0f | %s |\n", name.c_str(), F,
+                              r.backend.c_str(), r.linear_solves, r.all_level_solves, r.total_seconds, vs_eigen, cl.full(),
+                              r.total_seconds / cl.full(), r.peak_mib, rel_eigen);
+                t_floor += line;
+                bench::JsonLine()
+                    .add("benchmark", "floor")
+                    .add("mesh", name)
+                    .add("backend", r.backend)
+                    .add("seconds", r.total_seconds)
+                    .add("speedup_vs_eigen", eigen ? eigen->total_seconds / r.total_seconds : std::nan(""))
+                    .add("chol_L_seconds", cl.full())
+                    .add("over_chol_L", r.total_seconds / cl.full())
+                    .add("peak_rss_mib", r.peak_mib)
+                    .print();
+            }
             auto emit = [&](const char* which, const CholeskyTiming& c) {
                 bench::JsonLine()
                     .add("benchmark", "cholesky")
@@ -644,6 +697,12 @@ int main(int argc, char** argv) {
                     "K / L | full solve / chol(L) | full solve / chol(K) |\n"
                     "|---|---|---:|---:|---:|---:|---|---:|---:|---:|---:|---:|\n%s",
                     t_chol.c_str());
+    if (!t_floor.empty())
+        std::printf("\n### Against the baseline and the floor (issue 6): whole solve_cones, post-processing included\n\n"
+                    "| mesh | triangles | run | linear solves (input mesh) | all levels | seconds | speed-up vs eigen | "
+                    "chol(L) s | seconds / chol(L) | peak RSS MiB | objective rel. diff vs eigen |\n"
+                    "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n%s",
+                    t_floor.c_str());
     if (!t_order.empty())
         std::printf("\n### Fill-reducing ordering of K: CHOLMOD's default choice vs METIS (numeric factor + solve)\n\n"
                     "| mesh | n | nnz factor default / METIS | flops default / METIS | seconds default / METIS | "

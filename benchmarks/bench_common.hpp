@@ -44,6 +44,26 @@ inline double peak_rss_mib() {
     return static_cast<double>(u.ru_maxrss) / 1024.0;
 }
 
+// Per-measurement peak memory: Linux resets the "high water mark" VmHWM to the current RSS when
+// 5 is written to /proc/self/clear_refs, so the peak of one run can be read after several
+// others in the same process (getrusage's maximum cannot be reset).
+inline void reset_peak_rss() {
+    if (std::FILE* f = std::fopen("/proc/self/clear_refs", "w")) {
+        std::fputs("5", f);
+        std::fclose(f);
+    }
+}
+inline double peak_rss_since_reset_mib() {
+    std::FILE* f = std::fopen("/proc/self/status", "r");
+    if (!f) return 0;
+    char line[256];
+    long kib = 0;
+    while (std::fgets(line, sizeof line, f))
+        if (std::sscanf(line, "VmHWM: %ld kB", &kib) == 1) break;
+    std::fclose(f);
+    return static_cast<double>(kib) / 1024.0;
+}
+
 // Current resident set size in MiB, from /proc/self/statm (0 if unavailable).
 inline double current_rss_mib() {
     std::FILE* f = std::fopen("/proc/self/statm", "r");

@@ -19,6 +19,9 @@ packages=(
   libhdf5-openmpi-dev                # HDF5 results; the flavour PETSc itself loads (NOTES §6)
   libgmsh-dev                        # .msh I/O and generated analytic geometries
   libsuitesparse-dev                 # CHOLMOD (default linear-solver backend)
+  libopenblas0-serial                # optimised BLAS/LAPACK under CHOLMOD's supernodal kernels: 2× faster
+                                     # solves than Debian's reference BLAS (doc/performance.md); serial, so
+                                     # parallel ctest and MPI runs do not oversubscribe the cores
   libopenmesh-dev                    # OBJ/OFF/PLY/STL reading and writing
   libcli11-dev                       # command-line parsing
   catch2                             # unit tests (Catch2 v2)

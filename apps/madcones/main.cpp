@@ -49,7 +49,7 @@ int main(int argc, char** argv) {
     std::vector<std::string> backends = control::backend_names();
     backends.insert(backends.begin(), "auto");
     cli.add_option("-b,--backend", o.backend,
-                   "linear solver: " + join(backends) + " (auto: cholmod, or eigen for --no-distortion-mask and l1-foil)")
+                   "linear solver: " + join(backends) + " (auto: lowrank, or eigen for --no-distortion-mask and l1-foil)")
         ->check(CLI::IsMember(backends))
         ->capture_default_str();
     cli.add_option("-o,--output", o.output_prefix, "write PREFIX.h5 .xdmf .msh .cones.txt and pictures");

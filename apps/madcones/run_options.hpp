@@ -11,7 +11,7 @@ struct RunOptions {
     std::string input;
     std::string output_prefix;  // empty: no files
     std::string variant = "auto";
-    std::string backend = "auto";  // auto: cholmod, or eigen where the problem needs it
+    std::string backend = "auto";  // auto: lowrank, or eigen where the problem needs it
     double lambda = 0.5;
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;

@@ -22,7 +22,9 @@ std::vector<std::string> backend_names() {
 
 std::string resolve_backend(const std::string& name, const ControlProblem& problem) {
     if (name != "auto") return name;
-    return problem.needs_unreduced_backend() ? "eigen" : "cholmod";
+    // lowrank: same optima as cholmod (110 libcgal-demo meshes, ≤ 1e-11) and faster from a few
+    // thousand vertices on (doc/performance.md); eigen where the reduced form does not exist.
+    return problem.needs_unreduced_backend() ? "eigen" : "lowrank";
 }
 
 std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name) {

@@ -8,7 +8,8 @@
 
 namespace madcones::control {
 
-// "cholmod" (default), "eigen" (unreduced baseline), "petsc". Throws std::invalid_argument
+// "cholmod", "lowrank" (what "auto" picks where the reduced form exists), "eigen" (unreduced
+// baseline), "petsc". Throws std::invalid_argument
 // listing the known names for anything else.
 std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name);
 // "auto" → "eigen" if the problem has no reduced SPD form (a control operator or zero

@@ -177,7 +177,7 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     // The bordered system is ill-conditioned when D⁻¹ is tiny (small γ: H ≈ G_SS, whose columns
     // are smooth Green's functions of neighbouring vertices), so the step is polished by
     // iterative refinement against the sparse system itself: residual with K (a sparse product),
-    // correction from the same dense LU. Two rounds take the KKT residual from ~1e-9 to round-off.
+    // correction from the same dense LU, while the residual exceeds refinement_tolerance |r|.
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(H);
     const SparseMatrix& K = reduced_->pattern();
     auto bordered_solution = [&](const Vector& Gright, const Vector& sol_rhs) {
@@ -196,7 +196,7 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
         Vector res = r - K * q - D.cwiseProduct(q);
         for (int i : X) res[i] = 0.0;  // rows of fixed indices carry their multipliers
         const double size = res.lpNorm<Eigen::Infinity>();
-        if (size <= 1e-15 * r_norm || size >= previous) break;
+        if (size <= options_.refinement_tolerance * r_norm || size >= previous) break;
         previous = size;
         const Vector Gres = apply_G(res).col(0);
         Vector correction_rhs(N);

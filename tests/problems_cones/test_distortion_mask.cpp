@@ -81,7 +81,7 @@ TEST_CASE("distortion mask: certified optimum, below the unmasked one, the limit
         for (int v = 0; v < m->mesh.num_vertices(); ++v)
             if (masked.no_distortion[v]) weighted.distortion_weight[v] = eps;
         const problems::ConeResult r = solve(c.variant, *m, weighted, &backend);
-        CHECK(backend == "cholmod");
+        CHECK(backend == "lowrank");
         require_certified(r);
         const double excess = r.objective() - r0.objective();
         INFO("ε = " << eps << ": objective " << r.objective() << ", masked " << r0.objective());

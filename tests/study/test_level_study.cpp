@@ -62,7 +62,7 @@ TEST_CASE("a level study records each level as an independent solve_cones would"
         CHECK(r.final_cones.size() == direct.final_configuration().cones.size());
         CHECK(r.unit_mesh.num_vertices() == unit.num_vertices());
         CHECK(r.variant == "dirichlet");
-        CHECK(r.backend == "cholmod");
+        CHECK(r.backend == "lowrank");
         // Per-γ steps add up to the linear solves of the convex solve.
         int steps = 0;
         for (const auto& g : r.per_gamma) steps += g.newton_steps;
