@@ -5,34 +5,16 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <sys/wait.h>
 #include <unistd.h>
+
+#include "../run_command.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
-struct Run {
-    int status;
-    std::string out, err;
-};
-
-Run run(const std::string& args) {
-    const fs::path dir = fs::temp_directory_path();
-    // Per-process names: ctest runs the test cases of this file in parallel processes.
-    const std::string tag = std::to_string(::getpid());
-    const fs::path out = dir / ("madcones_cli_out_" + tag + ".txt"), err = dir / ("madcones_cli_err_" + tag + ".txt");
-    const std::string cmd = std::string(MADCONES_APP) + " " + args + " > " + out.string() + " 2> " + err.string();
-    const int raw = std::system(cmd.c_str());
-    auto slurp = [](const fs::path& p) {
-        std::ifstream in(p);
-        return std::string((std::istreambuf_iterator<char>(in)), {});
-    };
-    Run r{WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, slurp(out), slurp(err)};
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-}
+using Run = madcones::test::CommandRun;
+Run run(const std::string& args) { return madcones::test::run_command(MADCONES_APP, args); }
 
 std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
 
