@@ -180,14 +180,27 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     // correction from the same dense LU, while the residual exceeds refinement_tolerance |r|.
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(H);
     const SparseMatrix& K = reduced_->pattern();
-    auto bordered_solution = [&](const Vector& Gright, const Vector& sol_rhs) {
+    // q = G (right − E_S w + E_X λ) + c z. With a Stage II fixed set X (no D to regularise) the
+    // multipliers λ are large and nearly cancel, and applying G to that sum loses digits that
+    // the cached columns keep (triceratops.off: final KKT residual 1.5e-8 instead of 2e-10), so
+    // there q is combined from the columns. In Stage I (X empty) one more application of G (two
+    // solve pairs with A's factor) replaces the combination, which reads n·|T| numbers and was
+    // the largest single cost of a --multires solve on bunny00.off (14%).
+    auto bordered_solution = [&](const Vector& right, const Vector& Gright, const Vector& sol_rhs) {
         const Vector sol = lu.solve(sol_rhs);
-        Vector q = Gright;
-        for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
+        Vector q;
+        if (nX > 0) {
+            q = Gright;
+            for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
+        } else {
+            Vector y = right;
+            for (int b = 0; b < nT; ++b) y[T[b]] -= sol[b];
+            q = apply_G(y).col(0);
+        }
         if (kernel) q += sol[nT] * z_;
         return q;
     };
-    Vector q = bordered_solution(Gr, rhs);
+    Vector q = bordered_solution(r, Gr, rhs);
     if (!q.allFinite()) return solve_factorized(s);
     for (int i : X) q[i] = fixed[i];  // exact, not up to round-off
     const double r_norm = r.lpNorm<Eigen::Infinity>() + 1e-300;
@@ -202,7 +215,7 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
         Vector correction_rhs(N);
         for (int a = 0; a < nT; ++a) correction_rhs[a] = a < nS ? Gres[T[a]] : -Gres[T[a]];
         if (kernel) correction_rhs[nT] = -z_.dot(res);
-        Vector dq = bordered_solution(Gres, correction_rhs);
+        Vector dq = bordered_solution(res, Gres, correction_rhs);
         for (int i : X) dq[i] = 0.0;
         q += dq;
         ++refinement_rounds_;

@@ -32,7 +32,7 @@ struct LowRankOptions {
     double column_investment = 2.0;
     int max_bordered = 1500;
     double cache_megabytes = 2048;  // cached columns G e_i (8n bytes each)
-    int refinement_rounds = 2;      // iterative refinement of a bordered step (0: none) …
+    int refinement_rounds = 5;      // iterative refinement of a bordered step (0: none) …
     double refinement_tolerance = 1e-12;  // … while |r − (K + D) q|∞ > this × |r|∞
 };
 
