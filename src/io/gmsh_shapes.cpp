@@ -3,6 +3,7 @@
 #include <cmath>
 #include <functional>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -22,7 +23,11 @@ void require(bool ok, const std::string& what) {
 
 void require_size(const char* shape, double size, double h) {
     require(std::isfinite(size) && size > 0, std::string(shape) + ": dimensions must be positive and finite");
-    require(std::isfinite(h) && h > 0 && h < size, std::string(shape) + ": need 0 < h < the shape's size");
+    if (!(std::isfinite(h) && h > 0 && h < size)) {
+        std::ostringstream what;
+        what << shape << ": mesh size h = " << h << " must satisfy 0 < h < " << size << " (the shape's smallest dimension)";
+        throw std::invalid_argument(what.str());
+    }
 }
 
 // Which way is "out": for a closed surface the enclosed volume (divergence theorem) must
