@@ -22,7 +22,7 @@ std::vector<std::string> backend_names() {
 
 std::string resolve_backend(const std::string& name, const ControlProblem& problem) {
     if (name != "auto") return name;
-    // lowrank: same optima as cholmod (110 libcgal-demo meshes, ≤ 1e-11) and faster from a few
+    // lowrank: same optima as cholmod (110 libcgal-demo meshes, ≤ 1e-10) and faster from a few
     // thousand vertices on (doc/performance.md); eigen where the reduced form does not exist.
     return problem.needs_unreduced_backend() ? "eigen" : "lowrank";
 }
