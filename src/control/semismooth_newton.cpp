@@ -249,6 +249,110 @@ private:
 
 }  // namespace
 
+namespace {
+
+// The continuation around the Newton loop: the γ schedule with its adaptive refinement, then
+// Stage II with its safeguard. Owns the iterate between calls of NewtonLoop::run.
+class ContinuationDriver {
+public:
+    ContinuationDriver(const ControlProblem& problem, const SolverOptions& options, NewtonLoop& loop, Iterate& x,
+                       SolveResult& result)
+        : problem_(problem), options_(options), loop_(loop), x_(x), result_(result) {}
+
+    // Stage I over options.gammas; false if some γ did not converge.
+    bool run_schedule() {
+        bool converged = true;
+        double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
+        for (double gamma : options_.gammas) {
+            if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
+            if (last_gamma_ == 0.0 || gamma >= last_gamma_ || options_.gamma_attempt_iterations <= 0) {
+                converged = continue_to(gamma, options_.max_iterations) && converged;
+                last_gamma_ = gamma;
+                continue;
+            }
+            // Adaptive refinement of the schedule: a γ whose Newton iteration needed
+            // gamma_attempt_iterations damped steps started too far from its solution (on noisy
+            // meshes the regularised support reorganises between decades and the line search
+            // then crawls). Return to the last solution and try the geometric midpoint, down to
+            // min_gamma_step decades; then run uncapped. Every scheduled γ is still solved. A
+            // reduced step stays reduced for the following intervals and doubles back after an
+            // easy γ (≤ ⅓ of the cap).
+            step = std::min(step, std::log10(last_gamma_ / gamma));
+            while (last_gamma_ > gamma) {
+                double next = last_gamma_ / std::pow(10.0, step);
+                if (next < gamma * (1 + 1e-9)) next = gamma;
+                const bool can_refine = step / 2 >= options_.min_gamma_step;
+                const Iterate saved = x_;
+                const double saved_previous = previous_gamma_;
+                const int solves_before = result_.linear_solves;
+                const int damped_cap = can_refine ? options_.gamma_attempt_iterations : std::numeric_limits<int>::max();
+                const bool ok = continue_to(next, options_.max_iterations, false, damped_cap);
+                if (!ok && can_refine) {
+                    x_ = saved;
+                    previous_gamma_ = saved_previous;
+                    step /= 2;
+                    ++result_.rejected_gammas;
+                    continue;
+                }
+                converged = ok && converged;
+                last_gamma_ = next;
+                if (3 * (result_.linear_solves - solves_before) <= options_.gamma_attempt_iterations) step *= 2;
+            }
+        }
+        return converged;
+    }
+
+    // Stage II is the primal–dual active-set method, which converges only from close enough
+    // (it cycles otherwise: K is not an M-matrix). If the schedule ended too early for this
+    // problem — on a finer mesh, the same γ regularises less (nodal weights) or more (density
+    // weights) — a capped attempt fails; return to the schedule's last iterate and continue it
+    // by another factor of 10, then try again. The last attempt runs uncapped. Returns whether
+    // the exact conditions hold (whatever Stage I's last γ did).
+    bool run_stage2() {
+        int extensions = last_gamma_ > 0 ? options_.max_schedule_extensions : 0;
+        for (;; --extensions) {
+            const Iterate stage1_end = x_;
+            const double stage1_gamma = previous_gamma_;
+            const int cap = extensions > 0 ? options_.stage2_attempt_iterations : options_.max_iterations;
+            if (continue_to(0.0, cap, extensions > 0)) return true;
+            if (extensions == 0) return false;
+            x_ = stage1_end;
+            previous_gamma_ = stage1_gamma;
+            last_gamma_ /= 10.0;
+            ++result_.schedule_extensions;
+            continue_to(last_gamma_, options_.max_iterations);  // the next Stage II attempt judges it
+        }
+    }
+
+private:
+    bool continue_to(double gamma, int max_iterations, bool stop_on_cycle = false,
+                     int max_damped_steps = std::numeric_limits<int>::max()) {
+        // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
+        // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
+        // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
+        // state residual by (γ − γ_old) K μ; the first Newton step removes it.
+        // With a control operator B the shift would have to act on ψ = Bᵀφ, which B (not
+        // invertible) does not allow; keep φ then, as the paper does.
+        if (!problem_.has_control_operator()) {
+            for (int j = 0; j < problem_.num_controls(); ++j)
+                x_.phi[j] += (gamma - previous_gamma_) * problem_.my_weight(j) * x_.mu[j];
+        }
+        x_.u = problem_.state_from_adjoint(x_.phi, x_.u);
+        previous_gamma_ = gamma;
+        return loop_.run(x_, gamma, max_iterations, stop_on_cycle, max_damped_steps);
+    }
+
+    const ControlProblem& problem_;
+    const SolverOptions& options_;
+    NewtonLoop& loop_;
+    Iterate& x_;
+    SolveResult& result_;
+    double previous_gamma_ = 0.0;  // the warm start (or zero) solves the exact conditions
+    double last_gamma_ = 0.0;      // the last γ the schedule solved
+};
+
+}  // namespace
+
 SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, const SolverOptions& options,
                   const InitialGuess& initial) {
     problem.check();
@@ -264,87 +368,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     // it (the equation is linear, Newton steps keep it) and Θ_γ is the right merit function.
     x.u = problem.state_from_adjoint(x.phi, x.u);
     NewtonLoop loop(problem, backend, options, result, t0);
-    bool converged = true;
-    double previous_gamma = 0.0;  // the warm start (or zero) solves the exact conditions
-    auto continue_to = [&](double gamma, int max_iterations, bool stop_on_cycle = false,
-                           int max_damped_steps = std::numeric_limits<int>::max()) {
-        // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
-        // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
-        // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
-        // state residual by (γ − γ_old) K μ; the first Newton step removes it.
-        // With a control operator B the shift would have to act on ψ = Bᵀφ, which B (not
-        // invertible) does not allow; keep φ then, as the paper does.
-        if (!problem.has_control_operator()) {
-            for (int j = 0; j < m; ++j) x.phi[j] += (gamma - previous_gamma) * problem.my_weight(j) * x.mu[j];
-        }
-        x.u = problem.state_from_adjoint(x.phi, x.u);
-        previous_gamma = gamma;
-        return loop.run(x, gamma, max_iterations, stop_on_cycle, max_damped_steps);
-    };
-    double last_gamma = 0.0;
-    double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
-    for (double gamma : options.gammas) {
-        if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
-        if (last_gamma == 0.0 || gamma >= last_gamma || options.gamma_attempt_iterations <= 0) {
-            converged = continue_to(gamma, options.max_iterations) && converged;
-            last_gamma = gamma;
-            continue;
-        }
-        // Adaptive refinement of the schedule: a γ whose Newton iteration needed
-        // gamma_attempt_iterations damped steps started too far from its solution (on noisy
-        // meshes the regularised support reorganises between decades and the line search then
-        // crawls). Return to the last solution and try the geometric midpoint, down to
-        // min_gamma_step decades; then run uncapped. Every scheduled γ is still solved. A reduced step stays
-        // reduced for the following intervals and doubles back after an easy γ (≤ ⅓ of the cap).
-        step = std::min(step, std::log10(last_gamma / gamma));
-        while (last_gamma > gamma) {
-            double next = last_gamma / std::pow(10.0, step);
-            if (next < gamma * (1 + 1e-9)) next = gamma;
-            const bool can_refine = step / 2 >= options.min_gamma_step;
-            const Iterate saved = x;
-            const double saved_previous = previous_gamma;
-            const int solves_before = result.linear_solves;
-            const int damped_cap = can_refine ? options.gamma_attempt_iterations : std::numeric_limits<int>::max();
-            const bool ok = continue_to(next, options.max_iterations, false, damped_cap);
-            if (!ok && can_refine) {
-                x = saved;
-                previous_gamma = saved_previous;
-                step /= 2;
-                ++result.rejected_gammas;
-                continue;
-            }
-            converged = ok && converged;
-            last_gamma = next;
-            if (3 * (result.linear_solves - solves_before) <= options.gamma_attempt_iterations) step *= 2;
-        }
-    }
-    if (options.stage2) {
-        // Stage II is the primal–dual active-set method, which converges only from close enough
-        // (it cycles otherwise: K is not an M-matrix). If the schedule ended too early for this
-        // problem — on a finer mesh, the same γ regularises less (nodal weights) or more (density
-        // weights) — a capped attempt fails; return to the schedule's last iterate and continue it
-        // by another factor of 10, then try again. The last attempt runs uncapped.
-        int extensions = last_gamma > 0 ? options.max_schedule_extensions : 0;
-        for (;; --extensions) {
-            const Iterate stage1_end = x;
-            const double stage1_gamma = previous_gamma;
-            const int cap = extensions > 0 ? options.stage2_attempt_iterations : options.max_iterations;
-            if (continue_to(0.0, cap, extensions > 0)) {
-                converged = true;  // the exact conditions hold, whatever Stage I's last γ did
-                break;
-            }
-            if (extensions == 0) {
-                converged = false;
-                break;
-            }
-            x = stage1_end;
-            previous_gamma = stage1_gamma;
-            last_gamma /= 10.0;
-            ++result.schedule_extensions;
-            converged = continue_to(last_gamma, options.max_iterations) && converged;
-        }
-    }
-    result.converged = converged;
+    ContinuationDriver driver(problem, options, loop, x, result);
+    const bool schedule_converged = driver.run_schedule();
+    result.converged = options.stage2 ? driver.run_stage2() : schedule_converged;
     // Return a μ inside dom R: round-off can leave an index a few ulps outside its bounds
     // (at a grounded index μ is set by the state equation).
     for (int i = 0; i < m; ++i) {
