@@ -28,7 +28,9 @@
 //
 //   bench_backends [--backends cholmod,eigen,petsc,lowrank,lowrank+multires] [--lambda 0.5] [--reps 3] [--budget 60]
 //                  [--stage2-max-vertices 20000] [--stage2-max-iterations 200] [--no-breakdown]
-//                  [--no-stage2] [--history] [MESH...]
+//                  [--no-stage2] [--history] [--refine K] [MESH...]
+//   --refine K: solve each mesh after K rounds of 1→4 midpoint refinement (≥ 1M faces from
+//   bunny00 with K = 2).
 #include <Eigen/CholmodSupport>
 #include <cmath>
 #include <cstdio>
@@ -48,6 +50,7 @@
 #include "control/semismooth_newton.hpp"
 #include "fem/geometry.hpp"
 #include "fem/partition.hpp"
+#include "fem/refinement.hpp"
 #include "fem/topology.hpp"
 #include "io/read_mesh.hpp"
 #include "problems/cones/cone_solver.hpp"
@@ -306,7 +309,7 @@ int usage(const char* argv0) {
     std::fprintf(stderr,
                  "usage: %s [--backends cholmod,eigen,petsc,lowrank,lowrank+multires,…] [--lambda L] [--reps R] [--budget S]\n"
                  "          [--stage2-max-vertices N] [--stage2-max-iterations K] [--no-breakdown] [--no-stage2]\n"
-                 "          [--history] [MESH...]\n",
+                 "          [--history] [--refine K] [MESH...]\n",
                  argv0);
     return 2;
 }
@@ -329,6 +332,7 @@ int main(int argc, char** argv) {
     double lambda = 0.5, budget = 60;
     int reps = 3, stage2_max_vertices = 20000, stage2_max_iterations = 200;
     bool breakdown = true, stage2 = true, history = false;
+    int refine = 0;
     std::vector<fs::path> meshes;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -339,6 +343,7 @@ int main(int argc, char** argv) {
         else if (a == "--budget" && has) budget = std::atof(argv[++i]);
         else if (a == "--stage2-max-vertices" && has) stage2_max_vertices = std::atoi(argv[++i]);
         else if (a == "--stage2-max-iterations" && has) stage2_max_iterations = std::atoi(argv[++i]);
+        else if (a == "--refine" && has) refine = std::max(0, std::atoi(argv[++i]));
         else if (a == "--no-breakdown") breakdown = false;
         else if (a == "--no-stage2") stage2 = false;
         else if (a == "--history") history = true;
@@ -366,7 +371,7 @@ int main(int argc, char** argv) {
     int status = 0;
     char line[1024];
     for (const fs::path& path : meshes) {
-        const std::string name = bench::stem(path);
+        const std::string name = bench::stem(path) + (refine ? " (refined " + std::to_string(refine) + "×)" : std::string());
         if (!fs::exists(path)) {
             std::fprintf(stderr, "bench_backends: mesh file not found: %s (skipped)\n", path.c_str());
             status = 1;
@@ -381,6 +386,12 @@ int main(int argc, char** argv) {
             std::fprintf(stderr, "bench_backends: %s (skipped)\n", e.what());
             status = 1;
             continue;
+        }
+        // Midpoint-refined copies (1→4 per round) for the ≥ 1M-face measurements: the same
+        // piecewise-flat surface, so the optimum barely changes while the mesh grows.
+        for (int k = 0; k < refine; ++k) {
+            const fem::Topology t(mesh.triangles, mesh.num_vertices());
+            mesh = fem::refine_uniformly(mesh, t).mesh;
         }
         fem::normalize_to_unit_area(mesh);
         const fem::Topology top(mesh.triangles, mesh.num_vertices());
