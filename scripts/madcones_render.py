@@ -6,7 +6,9 @@
 writes PREFIX.mesh.png (the mesh coloured by the log scale factor, cones as dots: red for
 positive angle defects, blue for negative, area proportional to |angle|; front and back
 views) and PREFIX.convergence.png (residual and active-set sizes against Newton iteration,
-one band per Moreau–Yosida step). PREFIX defaults to the results file without ".h5".
+one band per Moreau–Yosida step); for a cone-budget run (--max-rms-u, --cones) also
+PREFIX.budget.png (final cones against RMS u of every candidate and greedy step).
+PREFIX defaults to the results file without ".h5".
 Needs Debian's python3-h5py and python3-matplotlib.
 """
 import argparse
@@ -118,6 +120,50 @@ def render_convergence(f, path, dpi=110):
     plt.close(fig)
 
 
+def render_budget(f, path, dpi=110):
+    """Cones against RMS u of the whole budget search: the λ path, bisection, greedy steps."""
+    b = f["/budget"]
+    p = b["path"][...]
+    g = b["greedy"][...]
+    fig, ax = plt.subplots(figsize=(6.4, 4.6))
+    for origin, marker, label in ((0, "o", "λ path"), (1, "s", "bisection"), (2, "D", "deep (--cones)")):
+        sel = p[p["origin"] == origin]
+        if len(sel):
+            ax.scatter(sel["rms_u"], sel["final_cones"], marker=marker, label=label, zorder=3)
+            for row in sel:
+                ax.annotate("λ=%.3g" % row["lambda"], (row["rms_u"], row["final_cones"]), fontsize=6,
+                            xytext=(3, 3), textcoords="offset points")
+    if len(g):
+        ok = g[g["accepted"] == 1]
+        bad = g[g["accepted"] == 0]
+        labelled = False
+        for start in sorted(set(zip(ok["start_candidate"].tolist(), ok["start_raw"].tolist()))):
+            run = ok[(ok["start_candidate"] == start[0]) & (ok["start_raw"] == start[1])]
+            ax.plot(run["rms_u"], run["cones"], "^-", color="tab:green", ms=4,
+                    label=None if labelled else "greedy removal (one line per start)", zorder=3)
+            labelled = True
+        if len(bad):
+            ax.scatter(bad["rms_u"], bad["cones"], marker="x", color="tab:red", label="greedy: rejected", zorder=3)
+    kind = b.attrs["kind"]
+    bound = float(b.attrs["bound"])
+    if kind == "max_rms_u":
+        ax.axvline(bound, color="grey", ls="--", lw=1, label="bound RMS u = %g" % bound)
+    else:
+        ax.axhline(bound, color="grey", ls="--", lw=1, label="budget N = %d" % int(bound))
+    ax.scatter([float(b.attrs["final_rms_u"])], [int(b.attrs["final_cones"])], s=160, facecolors="none",
+               edgecolors="k", lw=1.5, label="result", zorder=4)
+    ax.set_xscale("log")
+    ax.set_yscale("symlog", linthresh=10)  # greedy runs start from hundreds of raw cones
+    ax.set_xlabel("RMS log scale factor √(∫u² dA) (unit-area mesh)")
+    ax.set_ylabel("final cones (merged, re-optimised)")
+    ax.set_title("cone budget (%s ≤ %g)" % ("RMS u" if kind == "max_rms_u" else "cones", bound), fontsize=10)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+
+
 def main(argv):
     ap = argparse.ArgumentParser(prog="madcones-render", description=__doc__.split("\n\n")[0])
     ap.add_argument("results", help="madcones results file (.h5)")
@@ -127,10 +173,12 @@ def main(argv):
     ap.add_argument("--dpi", type=int, default=110, help="resolution (default 110; 9×4.6 inch figures)")
     ap.add_argument("--mesh-png", help="path of the mesh picture (default: PREFIX.mesh.png)")
     ap.add_argument("--convergence-png", help="path of the convergence plot (default: PREFIX.convergence.png)")
+    ap.add_argument("--budget-png", help="path of the budget plot (default: PREFIX.budget.png if /budget exists)")
     a = ap.parse_args(argv)
     prefix = a.output or (a.results[:-3] if a.results.endswith(".h5") else a.results)
     mesh_png = a.mesh_png or prefix + ".mesh.png"
     conv_png = a.convergence_png or prefix + ".convergence.png"
+    budget_png = None
     try:
         with h5py.File(a.results, "r") as f:
             if f.attrs.get("format") != "madcones-results":
@@ -139,11 +187,16 @@ def main(argv):
                 raise ValueError("no field /fields/" + a.field)
             render_mesh(f, a.field, mesh_png, a.dpi)
             render_convergence(f, conv_png, a.dpi)
+            if "/budget" in f:
+                budget_png = a.budget_png or prefix + ".budget.png"
+                render_budget(f, budget_png, a.dpi)
     except (OSError, ValueError, KeyError) as e:
         print("madcones-render: error: %s: %s" % (a.results, e), file=sys.stderr)
         return 1
     print(mesh_png)
     print(conv_png)
+    if budget_png:
+        print(budget_png)
     return 0
 
 

@@ -33,12 +33,40 @@ int main(int argc, char** argv) {
         "  madcones lion-head.off --variant optimal-dirichlet --lambda 0.2 --json\n"
         "  madcones face.obj --variant convex --positive-cones --output out/face\n"
         "  madcones brain.ply --free-cones 0 --angle-bounds 0,1.5708 --backend eigen\n"
+        "  madcones spot.obj --max-rms-u 0.2         fewest cones with RMS log scale factor ≤ 0.2\n"
+        "  madcones spot.obj --cones 16 --output out/spot   least distortion with at most 16 cones\n"
         "λ is posed on the mesh scaled to unit area; energies are reported there too.\n"
         "Cone angles are angle defects φ in radians (positive: the flattening's cone angle 2π − φ).");
     cli.add_option("input", o.input, "mesh file (.obj .off .ply .stl .msh)")->required();
-    cli.add_option("-l,--lambda", o.lambda, "sparsity weight λ > 0 on the unit-area mesh (fewer cones when larger)")
-        ->check(PositiveFinite)
+    auto* lambda_opt =
+        cli.add_option("-l,--lambda", o.lambda,
+                       "sparsity weight λ > 0 on the unit-area mesh (fewer cones when larger); with a budget: the λ "
+                       "path's start (default 1/16)")
+            ->check(PositiveFinite)
+            ->capture_default_str();
+    double max_rms_u = 0;
+    int max_cones = 0;
+    auto* rms_opt = cli.add_option("--max-rms-u", max_rms_u,
+                                   "budget: the fewest final cones with RMS log scale factor √(∫u² dA) ≤ R (unit-area "
+                                   "mesh; MovingCones' default 0.2)")
+                        ->check(PositiveFinite);
+    cli.add_option("--budget-batch", o.budget_batch, "budget: fraction of cones greedy removes per step before single removals (0: one at a time)")
+        ->check(CLI::Range(0.0, 0.9))
         ->capture_default_str();
+    cli.add_option("--budget-lambda-factor", o.budget_lambda_factor, "budget: ratio between consecutive λ on the path")
+        ->check(CLI::Range(1.01, 100.0))
+        ->capture_default_str();
+    cli.add_option("--budget-rich", o.budget_rich, "budget --cones: greedy also starts from a raw support of ≥ F·N cones")
+        ->check(CLI::Range(1.0, 100.0))
+        ->capture_default_str();
+    cli.add_option("--budget-rich-rms", o.budget_rich_rms, "budget --max-rms-u: greedy also starts from a raw optimum with RMS u ≤ F·R")
+        ->check(CLI::Range(0.01, 1.0))
+        ->capture_default_str();
+    cli.add_flag("--budget-cold", o.budget_cold, "budget: solve every candidate from zero (no λ warm start)");
+    cli.add_flag("--budget-weakest", o.budget_weakest, "budget: greedy removes the smallest |angle| (not the exact cheapest removal)");
+    auto* cones_opt = cli.add_option("--cones", max_cones, "budget: the lowest RMS log scale factor with at most N final cones")
+        ->check(CLI::Range(0, 1000000))
+        ->excludes(rms_opt);
     cli.add_option("-v,--variant", o.variant, "boundary treatment: " + join(problems::variant_names()))
         ->check(CLI::IsMember(problems::variant_names()))
         ->capture_default_str();
@@ -73,10 +101,10 @@ int main(int argc, char** argv) {
     bounds->delimiter(',')->expected(2);
     cli.add_flag_callback("--positive-cones", [&o] { o.angle_lower = 0.0; }, "only positive cones (angle defect ≥ 0)")
         ->excludes(bounds);
-    cli.add_flag_callback("--no-cones", [&o] { o.allow_cones = false; }, "the no-cone reference (Fig. 10a): optimise the boundary only");
+    auto* nocones = cli.add_flag_callback("--no-cones", [&o] { o.allow_cones = false; }, "the no-cone reference (Fig. 10a): optimise the boundary only");
     cli.add_option("--boundary-lambda", o.boundary_lambda, "corner penalty of the polygonal variant (default: λ)")->check(PositiveFinite);
     cli.add_option("--cone-tolerance", o.cone_tolerance, "|φ| above this is a cone")->check(PositiveFinite)->capture_default_str();
-    cli.add_flag_callback("--no-reoptimize", [&o] { o.reoptimize = false; }, "do not re-optimise angles on the merged cones");
+    auto* noreopt = cli.add_flag_callback("--no-reoptimize", [&o] { o.reoptimize = false; }, "do not re-optimise angles on the merged cones");
     cli.add_flag("--one-based", o.one_based, "1-based vertex indices in .cones.txt and --free-cones");
     cli.add_flag_callback("--no-pictures", [&o] { o.pictures = false; }, "do not render PNG pictures with --output");
     cli.add_flag("--json", o.json, "print one JSON object as the last line of stdout");
@@ -93,6 +121,16 @@ int main(int argc, char** argv) {
         std::cerr << "madcones: error: " << e.what() << " (see madcones --help)\n";
         return 2;
     }
+    o.lambda_given = lambda_opt->count() > 0;
+    if (rms_opt->count()) o.max_rms_u = max_rms_u;
+    if (cones_opt->count()) o.max_cones = max_cones;
+    if ((o.max_rms_u || o.max_cones) && (noreopt->count() || nocones->count())) {
+        // The budgets are defined on the merged, re-optimised cones; without cones there is nothing to budget.
+        std::cerr << "madcones: error: " << (o.max_rms_u ? "--max-rms-u" : "--cones") << " excludes "
+                  << (noreopt->count() ? "--no-reoptimize" : "--no-cones") << " (see madcones --help)\n";
+        return 2;
+    }
+    if (!o.lambda_given && (o.max_rms_u || o.max_cones)) o.lambda = 0.0625;
     if (!petsc_extra.empty() && o.backend != "petsc") {
         std::cerr << "madcones: error: unexpected argument '" << petsc_extra.front()
                   << "' (options after -- are for --backend petsc)\n";

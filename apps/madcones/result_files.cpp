@@ -19,7 +19,7 @@ namespace {
 std::vector<problems::Parameter> parameters_of(const RunOptions& o, const problems::ConeResult& r) {
     using I = std::int64_t;
     std::vector<problems::Parameter> p = {
-        {"lambda", o.lambda},
+        {"lambda", r.lambda},
         {"variant", r.variant},
         {"variant_requested", o.variant},
         {"backend", o.backend},
@@ -30,7 +30,10 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"allow_cones", I(o.allow_cones)},
         {"angle_lower", o.angle_lower.value_or(-INFINITY)},
         {"angle_upper", o.angle_upper.value_or(INFINITY)},
-        {"boundary_lambda", o.boundary_lambda < 0 ? o.lambda : o.boundary_lambda},
+        {"boundary_lambda", o.boundary_lambda < 0 ? r.lambda : o.boundary_lambda},
+        {"budget_kind", std::string(o.max_rms_u ? "max_rms_u" : o.max_cones ? "max_cones" : "none")},
+        {"budget_max_rms_u", o.max_rms_u.value_or(NAN)},
+        {"budget_max_cones", I(o.max_cones.value_or(-1))},
         {"feature_size_weights", I(o.feature_size_weights)},
         {"feature_size_epsilon", o.feature_size_epsilon},
         {"cone_weight_file", o.cone_weight_file},
@@ -70,7 +73,7 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
                                          parameters_of(in.options, r),
                                          {kVersion, kGitHash, in.options.command_line, in.options.input,
                                           problems::file_hash_fnv1a64(in.options.input), now_iso8601()},
-                                         in.total_seconds};
+                                         in.total_seconds, in.budget};
     problems::write_results_h5(h5, content);
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.original_mesh.num_vertices(),
                                  in.original_mesh.num_triangles());
@@ -89,15 +92,18 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
         // Pictures are rendered from the (staged) results file by the Python tool; if Python,
         // h5py or matplotlib is missing the run still succeeds, with a warning.
         const auto mesh_png = out.stage(prefix + ".mesh.png"), conv_png = out.stage(prefix + ".convergence.png");
+        const auto budget_png = in.budget ? out.stage(prefix + ".budget.png") : std::filesystem::path();
         const std::string render = render_tool_path();
-        const std::string cmd = shell_quote(render) + " " + shell_quote(h5.string()) + " --mesh-png " +
-                                shell_quote(mesh_png.string()) + " --convergence-png " + shell_quote(conv_png.string()) +
-                                " > /dev/null";
+        std::string cmd = shell_quote(render) + " " + shell_quote(h5.string()) + " --mesh-png " +
+                          shell_quote(mesh_png.string()) + " --convergence-png " + shell_quote(conv_png.string());
+        if (in.budget) cmd += " --budget-png " + shell_quote(budget_png.string());
+        cmd += " > /dev/null";
         if (render.empty() || std::system(cmd.c_str()) != 0) {
             std::cerr << "madcones: warning: pictures not rendered (" << (render.empty() ? "madcones-render not found" : cmd)
                       << "); use --no-pictures to skip them\n";
             out.unstage(mesh_png);
             out.unstage(conv_png);
+            if (in.budget) out.unstage(budget_png);
         }
     }
     out.commit();

@@ -4,7 +4,7 @@
 #include <vector>
 
 #include "apps/madcones/run_options.hpp"
-#include "problems/cones/cone_solver.hpp"
+#include "problems/cones/cone_budget.hpp"
 
 namespace madcones::app {
 
@@ -17,6 +17,7 @@ struct ResultFilesInput {
     const problems::ConeProblem& problem;
     const problems::ConeResult& result;
     double total_seconds;
+    const problems::BudgetResult* budget = nullptr;  // --max-rms-u / --cones: /budget and PREFIX.budget.png
 };
 
 std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in);

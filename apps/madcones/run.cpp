@@ -12,9 +12,11 @@
 #include "io/output_set.hpp"
 #include "io/read_mesh.hpp"
 #include "io/vertex_data.hpp"
+#include "problems/cones/cone_budget.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
 #include "problems/cones/multires.hpp"
+#include "problems/cones/rms_log_scale.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 namespace madcones::app {
@@ -76,8 +78,67 @@ void print_summary(const RunOptions& o, const fem::SurfaceMesh& mesh, const fem:
     std::printf("  time        %.3f s in all\n", seconds);
 }
 
-std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeResult& r, double seconds,
-                         const std::vector<std::filesystem::path>& files) {
+void print_budget_summary(const problems::BudgetResult& b) {
+    const bool rms = b.kind == problems::BudgetOptions::Kind::max_rms_u;
+    char what[64];
+    if (rms)
+        std::snprintf(what, sizeof what, "RMS u ≤ %g", b.bound);
+    else
+        std::snprintf(what, sizeof what, "at most %d cones", static_cast<int>(b.bound));
+    std::printf("  budget      %s: %zu final cones, RMS u %.4f — %s\n", what, b.result.final_configuration().cones.size(),
+                b.final_rms_u, b.met ? "met" : "NOT MET");
+    int warm = 0;
+    double worst_gap = 0;
+    for (const auto& c : b.path) {
+        warm += c.warm;
+        worst_gap = std::max(worst_gap, std::abs(c.relative_gap));
+    }
+    std::printf("  search      %zu candidates (%d warm-started), %zu greedy steps, worst relative duality gap %.1e, %.3f s\n",
+                b.path.size(), warm, b.greedy.size(), worst_gap, b.seconds);
+    std::printf("  winner      %s\n", b.reason.c_str());
+}
+
+void print_candidate(const problems::BudgetCandidate& c) {
+    std::fprintf(stderr, "  budget  %-9s λ %9.3e  raw %5d  final %4d  RMS u %8.4f  gap %8.1e  %s  %7.3f s%s\n",
+                 c.origin.c_str(), c.lambda, c.raw_cones, c.final_cones, c.rms_u, c.duality_gap,
+                 c.warm ? "warm" : "cold", c.seconds, c.converged ? (c.meets ? "  within budget" : "") : "  NOT CONVERGED");
+}
+
+void print_greedy(const problems::GreedyStep& g) {
+    // The removal model's own steps can number thousands (all in /budget/greedy); show the engine's.
+    if (g.note == "model") return;
+    std::fprintf(stderr, "  greedy  from %3d%s  remove %4d (weakest %+.4f)  cones %4d  RMS u %8.4f  %s  %7.3f s%s%s\n",
+                 g.start_candidate, g.start_raw ? " raw  " : " final", g.removed, g.removed_angle, g.cones, g.rms_u,
+                 g.accepted ? "kept    " : "rejected", g.seconds, g.note.empty() ? "" : "  ", g.note.c_str());
+}
+
+std::string json_budget(const problems::BudgetResult& b) {
+    std::string list = "[";
+    for (size_t k = 0; k < b.path.size(); ++k) {
+        const auto& c = b.path[k];
+        JsonObject j;
+        j.add("origin", c.origin)
+            .add("lambda", c.lambda)
+            .add("raw_cones", c.raw_cones)
+            .add("final_cones", c.final_cones)
+            .add("energy", c.energy)
+            .add("rms_u", c.rms_u)
+            .add("total_angle_over_pi", c.total_angle / std::numbers::pi)
+            .add("duality_gap", c.duality_gap)
+            .add("relative_duality_gap", c.relative_gap)
+            .add("converged", c.converged)
+            .add("warm_start", c.warm)
+            .add("linear_solves", c.linear_solves)
+            .add("seconds", c.seconds)
+            .add("meets_budget", c.meets);
+        list += (k ? ", " : "") + j.str();
+    }
+    return list + "]";
+}
+
+std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProblem& problem, const problems::ConeResult& r,
+                         double seconds, const std::vector<std::filesystem::path>& files,
+                         const problems::BudgetResult* budget) {
     const auto& c = r.solve.certificate;
     const double pi = std::numbers::pi;
     const auto& fin = r.final_configuration();
@@ -104,9 +165,26 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeResul
         .add("energy_final", fin.energy)
         .add("total_angle_final_over_pi", fin.total_angle / pi)
         .add("reoptimized", r.reoptimized.has_value())
+        .add("rms_u_final", problems::rms_log_scale(problem, fin.fields))
         .add("solve_seconds", r.solve.seconds)
         .add("seconds", seconds);
     for (const auto& [name, v] : r.solve.backend_counters) j.add("backend_" + name, v);
+    if (budget) {
+        const auto& b = *budget;
+        j.add("budget_kind", b.kind == problems::BudgetOptions::Kind::max_rms_u ? "max_rms_u" : "max_cones")
+            .add("budget_bound", b.bound)
+            .add("budget_met", b.met)
+            .add("budget_winner", b.winner)
+            .add("budget_winner_lambda", b.path[b.winner].lambda)
+            .add("budget_winner_greedy", b.winner_greedy)
+            .add("budget_final_cones", static_cast<int>(fin.cones.size()))
+            .add("budget_rms_u", b.final_rms_u)
+            .add("budget_candidates", static_cast<int>(b.path.size()))
+            .add("budget_greedy_steps", static_cast<int>(b.greedy.size()))
+            .add("budget_seconds", b.seconds)
+            .add("budget_reason", b.reason)
+            .raw("budget_path", json_budget(b));
+    }
     std::string list = "[";
     for (size_t k = 0; k < files.size(); ++k) {
         if (k) list += ", ";
@@ -138,25 +216,67 @@ int run(const RunOptions& o) {
     opt.cone_tolerance = o.cone_tolerance;
     opt.reoptimize = o.reoptimize;
     if (!o.quiet) {
-        std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, λ = %g, backend %s\n", o.input.c_str(),
-                     mesh.num_vertices(), problem->variant().c_str(), o.lambda, backend_name.c_str());
+        std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, %s %g, backend %s\n", o.input.c_str(),
+                     mesh.num_vertices(), problem->variant().c_str(),
+                     o.max_rms_u || o.max_cones ? "cone budget, λ path from" : "λ =", o.lambda, backend_name.c_str());
         opt.solver.monitor = print_progress;
     }
     problems::MultiresReport multires_report;
-    const problems::ConeResult result = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report) : problems::solve_cones(*problem, *backend, opt);
-    if (o.multires && !o.quiet) std::fprintf(stderr, "%s", multires_report.summary().c_str());
+    const bool budget_mode = o.max_rms_u || o.max_cones;
+    problems::BudgetResult budget;
+    problems::ConeResult direct;
+    if (budget_mode) {
+        // Per-candidate lines instead of per-Newton-step ones: a budget run makes dozens of solves.
+        opt.solver.monitor = nullptr;
+        const problems::ConeSettings base = settings_from(o, geo);
+        problems::BudgetCallbacks cb;
+        cb.make_problem = [&](double lambda) {
+            problems::ConeSettings s = base;
+            s.lambda = lambda;
+            return problems::make_cone_problem(o.variant, geo, s);
+        };
+        if (o.multires)
+            cb.cold_solve = [&](const problems::ConeProblem& p, const problems::ConeSolveOptions& so) {
+                return problems::solve_cones_multires(p, *backend, so, o.multires_levels);
+            };
+        if (!o.quiet) {
+            cb.on_candidate = print_candidate;
+            cb.on_greedy = print_greedy;
+        }
+        problems::BudgetOptions bo;
+        bo.kind = o.max_rms_u ? problems::BudgetOptions::Kind::max_rms_u : problems::BudgetOptions::Kind::max_cones;
+        if (o.max_rms_u) bo.max_rms_u = *o.max_rms_u;
+        if (o.max_cones) bo.max_cones = *o.max_cones;
+        bo.lambda_start = o.lambda;
+        bo.batch_fraction = o.budget_batch;
+        bo.lambda_factor = o.budget_lambda_factor;
+        bo.warm_start = !o.budget_cold;
+        bo.exact_removal = !o.budget_weakest;
+        bo.rich_factor = o.budget_rich;
+        bo.rich_rms_factor = o.budget_rich_rms;
+        budget = problems::solve_cone_budget(cb, *backend, opt, bo);
+    } else {
+        direct = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report)
+                            : problems::solve_cones(*problem, *backend, opt);
+        if (o.multires && !o.quiet) std::fprintf(stderr, "%s", multires_report.summary().c_str());
+    }
+    const problems::ConeResult& result = budget_mode ? budget.result : direct;
+    const problems::ConeProblem& used = budget_mode ? *budget.problem : *problem;
+    const problems::BudgetResult* budget_ptr = budget_mode ? &budget : nullptr;
 
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty()) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ResultFilesInput in{o, original, mesh, scale, top, *problem, result, so_far};
+        ResultFilesInput in{o, original, mesh, scale, top, used, result, so_far, budget_ptr};
         files = write_result_files(in);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     print_summary(o, original, top, result, seconds);
+    if (budget_mode) print_budget_summary(budget);
     for (const auto& f : files) std::printf("  wrote       %s\n", f.c_str());
-    if (o.json) std::printf("%s\n", json_summary(original, result, seconds, files).c_str());
-    return result.solve.converged ? 0 : 3;
+    if (o.json) std::printf("%s\n", json_summary(original, used, result, seconds, files, budget_ptr).c_str());
+    if (!result.solve.converged) return 3;
+    return budget_mode && !budget.met ? 4 : 0;
 }
 
 }  // namespace madcones::app

@@ -13,6 +13,16 @@ struct RunOptions {
     std::string variant = "auto";
     std::string backend = "auto";  // auto: lowrank, or eigen where the problem needs it
     double lambda = 0.5;
+    bool lambda_given = false;  // --lambda on the command line (a budget run starts its λ path there)
+    // Cone budgets (doc/cone-budgets.md): at most one of the two.
+    std::optional<double> max_rms_u;  // --max-rms-u R
+    std::optional<int> max_cones;     // --cones N
+    double budget_batch = 0.1;        // greedy batch fraction (problems::BudgetOptions)
+    double budget_lambda_factor = 4;  // λ path step
+    bool budget_cold = false;
+    double budget_rich = 8;           // problems::BudgetOptions::rich_factor
+    double budget_rich_rms = 1.0;     // problems::BudgetOptions::rich_rms_factor
+    bool budget_weakest = false;      // greedy by smallest |angle| instead of the exact removal model         // no warm starts (to measure what they buy)
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
     bool multires = false; int multires_levels = 4;  // coarse-to-fine warm start (doc/multires.md)

@@ -17,6 +17,44 @@ def check(cond, what):
         errors.append(what)
 
 
+def check_budget(f, n):
+    """The /budget group of a --max-rms-u / --cones run, and its RMS u recomputed from the
+    final log scale factor on the unit-area mesh (lumped mass from the triangles)."""
+    b = f["/budget"]
+    for a in ["kind", "bound", "met", "winner", "winner_from_greedy", "winner_from_raw_support", "winner_lambda",
+              "final_cones", "final_rms_u", "reason", "seconds"]:
+        check(a in b.attrs, "budget attribute " + a)
+    p = b["path"][...]
+    check(list(p.dtype.names) == ["origin", "lambda", "raw_cones", "final_cones", "energy", "rms_u", "raw_rms_u",
+                                  "total_angle_over_pi", "objective", "duality_gap", "relative_duality_gap",
+                                  "converged", "warm_start", "linear_solves", "seconds", "meets_budget"],
+          "budget path columns")
+    check(len(p) > 0 and 0 <= b.attrs["winner"] < len(p), "budget winner indexes the path")
+    check(np.all(np.abs(p["relative_duality_gap"]) <= 1e-9), "every candidate certified")
+    g = b["greedy"][...]
+    check(list(g.dtype.names) == ["start_candidate", "start_raw", "removed", "removed_vertex", "removed_angle", "cones",
+                                  "energy", "rms_u", "total_angle_over_pi", "accepted", "seconds"],
+          "budget greedy columns")
+    final = f["/cones/final"][...]
+    check(b.attrs["final_cones"] == len(final), "budget final cones = /cones/final")
+    pos = f["/mesh/positions_unit_area"][...]
+    tri = f["/mesh/triangles"][...]
+    area = 0.5 * np.linalg.norm(np.cross(pos[tri[:, 1]] - pos[tri[:, 0]], pos[tri[:, 2]] - pos[tri[:, 0]]), axis=1)
+    mass = np.zeros(n)
+    for k in range(3):
+        np.add.at(mass, tri[:, k], area / 3)
+    u = f["/fields/final_log_scale_factor"][...]
+    if f["/mesh"].attrs["boundary_loops"] == 0 or f["/parameters"].attrs["variant"] != "dirichlet":
+        u = u - mass @ u / mass.sum()
+    rms = np.sqrt(mass @ (u * u) / mass.sum())
+    check(abs(rms - b.attrs["final_rms_u"]) <= 1e-9 * max(1.0, rms), "budget RMS u recomputed (%g vs %g)"
+          % (rms, b.attrs["final_rms_u"]))
+    if b.attrs["kind"] == "max_rms_u" and b.attrs["met"]:
+        check(b.attrs["final_rms_u"] <= b.attrs["bound"], "RMS bound met")
+    if b.attrs["kind"] == "max_cones" and b.attrs["met"]:
+        check(len(final) <= b.attrs["bound"], "cone budget met")
+
+
 def main(h5_path, xdmf_path):
     f = h5py.File(h5_path, "r")
     for a in ["format", "format_version", "madcones_version", "git_hash", "command_line", "input_path",
@@ -70,6 +108,9 @@ def main(h5_path, xdmf_path):
     check(len(h) > 0 and h["stage"][-1] in (1, 2), "history rows")
     for a in ["total_seconds", "solve_seconds", "linear_solver_seconds", "linear_solves", "backend"]:
         check(a in f["/timings"].attrs, "timing " + a)
+
+    if "/budget" in f:
+        check_budget(f, n)
 
     # XDMF: every HDF DataItem names an existing dataset with the stated dimensions.
     text = open(xdmf_path).read()

@@ -35,6 +35,25 @@ ConeConfiguration configuration(const ConeProblem& p, std::vector<Cone> cones, c
 
 }  // namespace
 
+Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSolverBackend& backend,
+                                  const std::vector<int>& support, const control::InitialGuess& start,
+                                  const control::SolverOptions& solver) {
+    const control::ControlProblem restricted = problem.restricted_to_support(support);
+    // On a fixed support the problem is a linear one in disguise (support sites free,
+    // others pinned at 0): Stage II alone from a nearby state finishes in a step or two.
+    control::SolverOptions opt = solver;
+    opt.monitor = nullptr;
+    opt.gammas.clear();
+    Reoptimized out;
+    out.solve = control::solve(restricted, backend, opt, start);
+    if (!out.solve.converged) throw std::runtime_error("re-optimisation did not converge");
+    const fem::Vector cone_angles = problem.fields(out.solve).mu;
+    std::vector<Cone> cones;
+    for (int v : support) cones.push_back({v, cone_angles[v]});
+    out.configuration = configuration(problem, cones, out.solve.u, out.solve.phi, out.solve.mu);
+    return out;
+}
+
 ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend& backend, const ConeSolveOptions& options) {
     ConeResult r;
     r.variant = problem.variant();
@@ -79,20 +98,11 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     std::vector<int> support;
     for (const Cone& c : merged) support.push_back(c.vertex);
     try {
-        const control::ControlProblem restricted = problem.restricted_to_support(support);
-        // On a fixed support the problem is a linear one in disguise (support sites free,
-        // others pinned at 0): Stage II alone from the convex optimum finishes in a step or two.
-        control::SolverOptions opt = options.solver;
-        opt.monitor = nullptr;
-        opt.gammas.clear();
-        const control::SolveResult s =
-            control::solve(restricted, backend, opt, control::InitialGuess{r.solve.u, r.solve.phi, mu_merged});
-        if (!s.converged) throw std::runtime_error("re-optimisation did not converge");
-        const fem::Vector cone_angles = problem.fields(s).mu;
-        std::vector<Cone> cones;
-        for (const Cone& c : merged) cones.push_back({c.vertex, cone_angles[c.vertex]});
-        r.reoptimized = configuration(problem, cones, s.u, s.phi, s.mu);
-        r.reoptimization_linear_solves = s.linear_solves;
+        Reoptimized re = reoptimize_on_support(problem, backend, support,
+                                               control::InitialGuess{r.solve.u, r.solve.phi, mu_merged}, options.solver);
+        r.reoptimized = std::move(re.configuration);
+        r.reoptimization_linear_solves = re.solve.linear_solves;
+        r.reoptimized_state = control::InitialGuess{re.solve.u, re.solve.phi, re.solve.mu};
     } catch (const std::exception& e) {
         r.reoptimization_note = e.what();
     }

@@ -36,10 +36,23 @@ struct ConeResult {
     std::optional<ConeConfiguration> reoptimized;  // best angles on the merged support
     std::string reoptimization_note;           // why it was skipped, if it was
     int reoptimization_linear_solves = 0;
+    // Engine vectors of the re-optimised configuration (empty if none): lets later steps
+    // (cone_budget.hpp's greedy removal) start their re-optimisation from it.
+    control::InitialGuess reoptimized_state;
     double objective() const { return solve.certificate.primal; }
     // The configuration the user should use: re-optimised if available, else merged.
     const ConeConfiguration& final_configuration() const { return reoptimized ? *reoptimized : merged; }
 };
+
+// The best angles at exactly `support` (bounds and boundary treatment kept), by Stage II of
+// the restricted problem from `start`; throws std::runtime_error if it does not converge.
+struct Reoptimized {
+    ConeConfiguration configuration;
+    control::SolveResult solve;
+};
+Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSolverBackend& backend,
+                                  const std::vector<int>& support, const control::InitialGuess& start,
+                                  const control::SolverOptions& solver);
 
 ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend& backend,
                        const ConeSolveOptions& options = {});

@@ -5,6 +5,7 @@
 #include <numbers>
 
 #include "io/hdf5_file.hpp"
+#include "problems/cones/cone_budget_file.hpp"
 #include "io/xdmf_writer.hpp"
 
 namespace madcones::problems {
@@ -166,6 +167,7 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     f.set_attribute("/timings", "reoptimization_linear_solves", static_cast<std::int64_t>(r.reoptimization_linear_solves));
     f.set_attribute("/timings", "backend", r.solve.backend);
     for (const auto& [name, v] : r.solve.backend_counters) f.set_attribute("/timings", "backend_" + name, v);
+    if (c.budget) write_budget_group(f, *c.budget);
     f.close();
 }
 

@@ -10,6 +10,10 @@
 #include "problems/cones/cone_solver.hpp"
 
 namespace madcones::problems {
+struct BudgetResult;
+}
+
+namespace madcones::problems {
 
 inline constexpr int kResultsFormatVersion = 1;
 
@@ -33,6 +37,7 @@ struct ResultsFileContent {
     std::vector<Parameter> parameters;  // every option of the run, as /parameters attributes
     Provenance provenance;
     double total_seconds = 0;
+    const BudgetResult* budget = nullptr;  // a cone-budget run: written as /budget
 };
 
 void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& content);

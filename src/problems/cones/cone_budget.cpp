@@ -1,0 +1,575 @@
+#include "problems/cones/cone_budget.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <optional>
+#include <stdexcept>
+
+#include "problems/cones/removal_model.hpp"
+#include "problems/cones/rms_log_scale.hpp"
+
+namespace madcones::problems {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+bool has_boundary_sites(const ConeProblem& p) {
+    for (int k = 0; k < p.num_sites(); ++k)
+        if (p.site_kind(k) == SiteKind::boundary_data) return true;
+    return false;
+}
+
+struct Stored {
+    std::unique_ptr<ConeProblem> problem;
+    ConeResult result;
+};
+
+class Search {
+public:
+    Search(const BudgetCallbacks& cb, control::LinearSolverBackend& backend, const ConeSolveOptions& so,
+           const BudgetOptions& o)
+        : cb_(cb), backend_(backend), so_(so), o_(o) {}
+
+    BudgetResult run() {
+        const auto t0 = Clock::now();
+        out_.kind = o_.kind;
+        out_.bound = o_.kind == BudgetOptions::Kind::max_rms_u ? o_.max_rms_u : static_cast<double>(o_.max_cones);
+        path_search();
+        choose_and_greedy();
+        out_.seconds = since(t0);
+        return std::move(out_);
+    }
+
+private:
+    bool meets(int cones, double rms) const {
+        return o_.kind == BudgetOptions::Kind::max_rms_u ? rms <= o_.max_rms_u : cones <= o_.max_cones;
+    }
+
+    // Nearest stored candidate in log λ: the warm start that has least to change.
+    int nearest(double lambda) const {
+        int best = -1;
+        double d = std::numeric_limits<double>::infinity();
+        for (size_t i = 0; i < store_.size(); ++i) {
+            if (!store_[i].result.solve.converged) continue;
+            const double di = std::abs(std::log(out_.path[i].lambda / lambda));
+            if (di < d) d = di, best = static_cast<int>(i);
+        }
+        return best;
+    }
+
+    int evaluate(double lambda, const std::string& origin) {
+        const auto t0 = Clock::now();
+        Stored s;
+        s.problem = cb_.make_problem(lambda);
+        BudgetCandidate c;
+        c.origin = origin;
+        c.lambda = lambda;
+        const int from = o_.warm_start ? nearest(lambda) : -1;
+        int solves = 0;
+        bool done = false;
+        if (from >= 0) {
+            // The previous optimum with φ scaled to the new box |φ| ≤ λw keeps φ ∈ ∂R(μ) exactly;
+            // only the state equation is off, which the last γ of the schedule repair.
+            const ConeResult& prev = store_[from].result;
+            ConeSolveOptions w = so_;
+            w.solver.gammas = o_.warm_gammas;
+            w.initial = control::InitialGuess{prev.solve.u, prev.solve.phi * (lambda / out_.path[from].lambda), prev.solve.mu};
+            s.result = solve_cones(*s.problem, backend_, w);
+            solves += s.result.solve.linear_solves;
+            done = s.result.solve.converged;
+            c.warm = done;
+        }
+        if (!done) {
+            s.result = cb_.cold_solve ? cb_.cold_solve(*s.problem, so_) : solve_cones(*s.problem, backend_, so_);
+            solves += s.result.solve.linear_solves;
+        }
+        const ConeResult& r = s.result;
+        const ConeConfiguration& fin = r.final_configuration();
+        c.raw_cones = static_cast<int>(r.raw.cones.size());
+        c.final_cones = static_cast<int>(fin.cones.size());
+        c.energy = fin.energy;
+        c.rms_u = rms_log_scale(*s.problem, fin.fields);
+        c.raw_rms_u = rms_log_scale(*s.problem, r.raw.fields);
+        c.total_angle = fin.total_angle;
+        c.objective = r.solve.certificate.primal;
+        c.duality_gap = r.solve.certificate.gap;
+        c.relative_gap = r.solve.certificate.relative_gap();
+        c.converged = r.solve.converged;
+        c.linear_solves = solves + r.reoptimization_linear_solves;
+        c.meets = c.converged && meets(c.final_cones, c.rms_u);
+        c.seconds = since(t0);
+        out_.path.push_back(c);
+        store_.push_back(std::move(s));
+        if (cb_.on_candidate) cb_.on_candidate(c);
+        return static_cast<int>(out_.path.size()) - 1;
+    }
+
+    // Candidates meet the budget at large λ for max_cones and at small λ for max_rms_u. The
+    // path walks from the start towards the budget boundary until it is crossed and a rich
+    // enough raw support for greedy thinning has been seen, then bisects the bracket in log λ.
+    void path_search() {
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        double lambda = o_.lambda_start;
+        const int first = evaluate(lambda, "path");
+        const bool down = out_.path[first].meets ? !rms : rms;
+        auto rich = [&](const BudgetCandidate& c) { return is_rich(c); };
+        auto crossed = [&] {
+            for (const auto& c : out_.path)
+                if (c.converged && c.meets != out_.path[first].meets) return true;
+            return false;
+        };
+        auto seen_rich = [&] {
+            for (const auto& c : out_.path)
+                if (rich(c)) return true;
+            return false;
+        };
+        for (int k = 1; k < o_.max_path; ++k) {
+            if (down && (rms ? crossed() || seen_rich() : crossed() && seen_rich())) break;
+            if (!down && crossed()) break;
+            // Upwards, closed surfaces reach a regime where λ no longer removes cones (the
+            // measure norm is fixed by Gauss–Bonnet for same-sign cones): stop after a few.
+            if (!down && k > 4) break;
+            if (!down && out_.path.size() >= 2) {  // on the plateau already: identical candidates
+                const auto &a = out_.path[out_.path.size() - 1], &b = out_.path[out_.path.size() - 2];
+                if (a.raw_cones == b.raw_cones && a.final_cones == b.final_cones && std::abs(a.rms_u - b.rms_u) <= 1e-9 * b.rms_u)
+                    break;
+            }
+            lambda = down ? lambda / o_.lambda_factor : lambda * o_.lambda_factor;
+            if (lambda < o_.lambda_min) break;
+            evaluate(lambda, "path");
+        }
+        if (!rms) deepen();
+        // Bracket: the meeting and failing candidates adjacent in λ.
+        int ok = -1, bad = -1;
+        for (size_t i = 0; i < out_.path.size(); ++i) {
+            const auto& c = out_.path[i];
+            if (!c.converged) continue;
+            int& slot = c.meets ? ok : bad;
+            // max_cones meets at large λ: keep the smallest meeting λ and the largest failing one below it.
+            const bool better = slot < 0 || (c.meets == rms ? c.lambda > out_.path[slot].lambda
+                                                            : c.lambda < out_.path[slot].lambda);
+            if (better) slot = static_cast<int>(i);
+        }
+        if (ok < 0 || bad < 0) return;
+        double l_ok = out_.path[ok].lambda, l_bad = out_.path[bad].lambda;
+        if (rms ? l_bad < l_ok : l_ok < l_bad) return;  // not a bracket (non-monotone path)
+        for (int b = 0; b < o_.bisection_steps; ++b) {
+            const int i = evaluate(std::sqrt(l_ok * l_bad), "bisection");
+            (out_.path[i].meets ? l_ok : l_bad) = out_.path[i].lambda;
+        }
+    }
+
+    // A dense removal model of |F| cones costs n·|F|² (H = ZᵀWZ): keep it to seconds.
+    // `deep` starts are extra (quality only): a tighter limit keeps them to about a second;
+    // the rich start may be the only way to meet the budget (boot: merged candidates never do).
+    bool model_fits(int cones, bool deep = false) const {
+        const double n = static_cast<double>(store_.front().problem->control_problem().size());
+        return n * cones * cones <= (deep ? 5e9 : 2e10) && n * cones <= 5e7;  // ≤ 400 MB
+    }
+
+    int rich_index() const {
+        int rich = -1;
+        for (size_t i = 0; i < out_.path.size(); ++i)
+            if (is_rich(out_.path[i]) && (rich < 0 || out_.path[i].lambda > out_.path[rich].lambda)) rich = static_cast<int>(i);
+        return rich;
+    }
+
+    // max_cones on closed surfaces: at large λ the optimum has only same-sign cones (Gauss–
+    // Bonnet fixes the measure norm), a support whose RMS u floor can be far above what N cones
+    // of both signs reach (fsaverage5: 109 positive cones, floor 0.176). Two steps below the
+    // rich candidate the support has both signs; greedy starts there too (choose_and_greedy).
+    void deepen() {
+        int rich = rich_index();
+        if (rich < 0) {  // the path went up (fewer cones) and never saw a rich support: go below it
+            double l = std::numeric_limits<double>::infinity();
+            for (const auto& c : out_.path) l = std::min(l, c.lambda);
+            for (int k = 0; k < 6 && rich < 0; ++k) {
+                l /= o_.lambda_factor;
+                if (l < o_.lambda_min) return;
+                const int i = evaluate(l, "deep");
+                if (is_rich(out_.path[i])) rich = i;
+                if (!model_fits(out_.path[i].raw_cones, true)) return;
+            }
+            if (rich < 0) return;
+        }
+        // Below both the rich candidate and the start: an upward path has seen nothing deeper.
+        const double l = std::min(out_.path[rich].lambda, o_.lambda_start);
+        for (int k = 1; k <= 2; ++k) {
+            const double target = l / std::pow(o_.lambda_factor, k);
+            if (target < o_.lambda_min) return;
+            bool have = false;
+            for (const auto& c : out_.path) have |= c.converged && std::abs(std::log(c.lambda / target)) < 1e-9;
+            if (have) continue;
+            const int i = evaluate(target, "deep");
+            if (!model_fits(out_.path[i].raw_cones, true)) return;
+        }
+    }
+
+    // A rich candidate is a greedy start, so it must be one the removal model can take
+    // (otherwise the path goes on: boot's 724 raw cones at RMS 0.12 are too many).
+    bool is_rich(const BudgetCandidate& c) const {
+        if (!c.converged) return false;
+        if (o_.exact_removal && RemovalModel::applicable(*store_.front().problem) && !model_fits(c.raw_cones)) return false;
+        if (o_.kind == BudgetOptions::Kind::max_rms_u) return c.raw_rms_u <= o_.rich_rms_factor * o_.max_rms_u;
+        return c.raw_cones >= o_.rich_factor * std::max(o_.max_cones, 1);
+    }
+
+    // Candidates in order of preference: max_rms_u fewest cones, then lowest RMS u; max_cones lowest RMS u.
+    std::vector<int> ranked(const std::function<bool(const BudgetCandidate&)>& pick, bool by_cones) const {
+        std::vector<int> idx;
+        for (size_t i = 0; i < out_.path.size(); ++i)
+            if (out_.path[i].converged && pick(out_.path[i])) idx.push_back(static_cast<int>(i));
+        std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+            const auto &A = out_.path[a], &B = out_.path[b];
+            if (by_cones && A.final_cones != B.final_cones) return A.final_cones < B.final_cones;
+            return A.rms_u < B.rms_u;
+        });
+        return idx;
+    }
+
+    struct Outcome {
+        GreedyOutcome g;
+        int start;
+        bool raw;
+    };
+
+    // Greedy thinning from candidate `i`: its final cones, or (raw) its whole raw support with
+    // angles re-optimised (no merging: the weakest members of a cluster go first instead).
+    std::optional<Outcome> thin(int i, bool raw) {
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        const Stored& st = store_[i];
+        const ConeResult& r = st.result;
+        auto keep = [this, rms](int, double u) { return rms ? u <= o_.max_rms_u : true; };
+        const int target = rms ? 0 : o_.max_cones;
+        if (!raw) {
+            if (!r.reoptimized) return std::nullopt;
+            if (o_.exact_removal && RemovalModel::applicable(*st.problem)) {
+                std::vector<int> v;
+                for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
+                if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
+                                          out_.greedy, cb_.on_greedy, false))
+                    return Outcome{std::move(*g), i, false};
+            }
+            return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
+                                          target, o_.batch_fraction, out_.greedy, cb_.on_greedy),
+                           i, false};
+        }
+        std::vector<int> support;
+        for (const Cone& c : r.raw.cones) support.push_back(c.vertex);
+        // Too large for the model: thinning it by engine solves would cost one solve per step.
+        if (o_.exact_removal && RemovalModel::applicable(*st.problem) && !model_fits(static_cast<int>(support.size())))
+            return std::nullopt;
+        try {
+            const auto t0 = Clock::now();
+            Reoptimized re = reoptimize_on_support(*st.problem, backend_, support,
+                                                   control::InitialGuess{r.solve.u, r.solve.phi, r.solve.mu}, so_.solver);
+            GreedyStep s0;
+            s0.start_candidate = i;
+            s0.start_raw = true;
+            s0.removed = 0;
+            s0.cones = static_cast<int>(support.size());
+            s0.energy = re.configuration.energy;
+            s0.rms_u = rms_log_scale(*st.problem, re.configuration.fields);
+            s0.total_angle = re.configuration.total_angle;
+            s0.accepted = keep(s0.cones, s0.rms_u);
+            s0.seconds = since(t0);
+            s0.note = "raw support re-optimised (start)";
+            out_.greedy.push_back(s0);
+            if (cb_.on_greedy) cb_.on_greedy(s0);
+            if (!s0.accepted) return std::nullopt;
+            const control::InitialGuess state{re.solve.u, re.solve.phi, re.solve.mu};
+            if (o_.exact_removal && RemovalModel::applicable(*st.problem))
+                if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target, out_.greedy,
+                                          cb_.on_greedy, true))
+                    return Outcome{std::move(*g), i, true};
+            GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
+                                             o_.batch_fraction, out_.greedy, cb_.on_greedy, true);
+            return Outcome{std::move(g), i, true};
+        } catch (const std::exception&) {
+            return std::nullopt;
+        }
+    }
+
+    void choose_and_greedy() {
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        const auto within = ranked([](const BudgetCandidate& c) { return c.meets; }, rms);
+        const int best = within.empty() ? -1 : within.front();
+        std::vector<Outcome> outcomes;
+        if (o_.greedy) {
+            // Starts: (a) max_rms_u the best candidate's final cones; max_cones the candidate with
+            // the fewest final cones above N. (b) The raw support of the largest-λ "rich" candidate
+            // (raw RMS u within the bound, or at least 2N raw cones).
+            int a = best;
+            if (!rms) {
+                const auto above = ranked([](const BudgetCandidate& c) { return !c.meets; }, true);
+                a = above.empty() ? -1 : above.front();
+            }
+            if (a >= 0)
+                if (auto o = thin(a, false)) outcomes.push_back(std::move(*o));
+            int rich = -1;
+            for (size_t i = 0; i < out_.path.size(); ++i) {
+                const auto& c = out_.path[i];
+                if (is_rich(c) && (rich < 0 || c.lambda > out_.path[rich].lambda)) rich = static_cast<int>(i);
+            }
+            if (rich < 0 && !rms) {  // no candidate had 2N raw cones: the richest one
+                for (size_t i = 0; i < out_.path.size(); ++i)
+                    if (out_.path[i].converged && (rich < 0 || out_.path[i].raw_cones > out_.path[rich].raw_cones))
+                        rich = static_cast<int>(i);
+                if (rich >= 0 && out_.path[rich].raw_cones <= o_.max_cones) rich = -1;
+            }
+            if (rich >= 0)
+                if (auto o = thin(rich, true)) outcomes.push_back(std::move(*o));
+            if (!rms && rich >= 0) {
+                // The deepest candidate below the rich one whose support the model can take (deepen()).
+                int deep = -1;
+                for (size_t i = 0; i < out_.path.size(); ++i) {
+                    const auto& c = out_.path[i];
+                    if (!c.converged || c.lambda >= out_.path[rich].lambda || !model_fits(c.raw_cones, true)) continue;
+                    if (c.raw_cones <= o_.max_cones) continue;
+                    if (deep < 0 || c.lambda < out_.path[deep].lambda) deep = static_cast<int>(i);
+                }
+                if (deep >= 0)
+                    if (auto o = thin(deep, true)) outcomes.push_back(std::move(*o));
+            }
+        }
+        // The best greedy outcome within the budget, if it beats the best candidate.
+        const Outcome* bg = nullptr;
+        auto cones_of = [](const Outcome& o) { return static_cast<int>(o.g.configuration.cones.size()); };
+        for (const auto& o : outcomes) {
+            if (!meets(cones_of(o), o.g.rms_u)) continue;
+            const bool better = !bg || (rms ? cones_of(o) < cones_of(*bg) || (cones_of(o) == cones_of(*bg) && o.g.rms_u < bg->g.rms_u)
+                                            : o.g.rms_u < bg->g.rms_u);
+            if (better) bg = &o;
+        }
+        if (bg && best >= 0) {
+            const auto& c = out_.path[best];
+            const bool beats = rms ? cones_of(*bg) < c.final_cones || (cones_of(*bg) == c.final_cones && bg->g.rms_u < c.rms_u)
+                                   : bg->g.rms_u < c.rms_u;
+            if (!beats) bg = nullptr;
+        }
+        if (bg) {
+            out_.winner = bg->start;
+            out_.winner_greedy = true;
+            out_.winner_raw_start = bg->raw;
+            out_.met = true;
+            out_.final_rms_u = bg->g.rms_u;
+        } else if (best >= 0) {
+            out_.winner = best;
+            out_.met = true;
+            out_.final_rms_u = out_.path[best].rms_u;
+        } else {
+            // Nothing meets the budget: report the closest candidate (lowest RMS u, or fewest cones).
+            int pick = -1;
+            for (size_t i = 0; i < out_.path.size(); ++i) {
+                const auto& c = out_.path[i];
+                if (!c.converged) continue;
+                if (pick < 0 || (rms ? c.rms_u < out_.path[pick].rms_u : c.final_cones < out_.path[pick].final_cones))
+                    pick = static_cast<int>(i);
+            }
+            if (pick < 0) throw std::runtime_error("cone budget: no candidate solve converged");
+            out_.winner = pick;
+            out_.final_rms_u = out_.path[pick].rms_u;
+        }
+        char buf[400];
+        const auto& w = out_.path[out_.winner];
+        if (bg)
+            std::snprintf(buf, sizeof buf, "greedy removal from candidate %d's %s (λ = %.4g) to %d cones, RMS u %.4f: %s",
+                          out_.winner, bg->raw ? "raw support" : "final cones", w.lambda, cones_of(*bg), bg->g.rms_u,
+                          rms ? "fewer cones than any candidate within the bound; removing its weakest cone breaks it"
+                              : "lower RMS u than every candidate on the path with at most N cones");
+        else if (out_.met)
+            std::snprintf(buf, sizeof buf, "candidate %d (λ = %.4g): %d cones, RMS u %.4f, %s", out_.winner, w.lambda,
+                          w.final_cones, w.rms_u,
+                          rms ? "the fewest cones within the bound; greedy removal found no smaller set"
+                              : "the lowest RMS u among candidates with at most N cones; greedy removal did no better");
+        else
+            std::snprintf(buf, sizeof buf, "budget NOT met: closest candidate %d (λ = %.4g): %d cones, RMS u %.4f",
+                          out_.winner, w.lambda, w.final_cones, w.rms_u);
+        out_.reason = buf;
+        Stored& st = store_[out_.winner];
+        out_.problem = std::move(st.problem);
+        out_.result = std::move(st.result);
+        if (bg) {
+            out_.result.reoptimized = bg->g.configuration;
+            out_.result.reoptimized_state = bg->g.state;
+        }
+    }
+
+    const BudgetCallbacks& cb_;
+    control::LinearSolverBackend& backend_;
+    const ConeSolveOptions& so_;
+    const BudgetOptions& o_;
+    BudgetResult out_;
+    std::vector<Stored> store_;
+};
+
+}  // namespace
+
+std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
+                                          const std::vector<int>& start, const control::InitialGuess& start_state,
+                                          const control::SolverOptions& solver, int start_candidate,
+                                          const std::function<bool(int, double)>& keep, int target,
+                                          std::vector<GreedyStep>& steps,
+                                          const std::function<void(const GreedyStep&)>& on_step, bool start_raw) {
+    auto t0 = Clock::now();
+    auto record = [&](GreedyStep st) {
+        st.start_candidate = start_candidate;
+        st.start_raw = start_raw;
+        st.seconds = since(t0);
+        t0 = Clock::now();
+        steps.push_back(st);
+        if (on_step) on_step(st);
+    };
+    try {
+        RemovalModel m(problem, start);
+        const int chi = problem.geometry().topology().euler_characteristic();
+        const bool needs_a_cone = problem.control_problem().kernel && !has_boundary_sites(problem) && chi != 0;
+        auto engine = [&](const std::vector<int>& support, const fem::Vector& mu) {
+            return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver);
+        };
+        while (m.cones() > target && !(needs_a_cone && m.cones() == 1)) {
+            const int i = m.cheapest();
+            if (i < 0) break;
+            const auto vertices = m.cone_vertices();
+            GreedyStep st;
+            st.removed_vertex = vertices[i];
+            st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[i])];
+            st.cones = m.cones() - 1;
+            st.rms_u = m.rms_u_after(i, /*exact=*/false);
+            st.accepted = keep(st.cones, st.rms_u);
+            st.note = "model";
+            if (!st.accepted) {
+                // The model says stop: the engine decides (and supplies the reported numbers).
+                std::vector<int> support = vertices;
+                support.erase(support.begin() + i);
+                fem::Vector mu = m.engine_mu();
+                mu[problem.site_of_vertex(vertices[i])] = 0;
+                const Reoptimized re = engine(support, mu);
+                st.rms_u = rms_log_scale(problem, re.configuration.fields);
+                st.energy = re.configuration.energy;
+                st.total_angle = re.configuration.total_angle;
+                st.accepted = keep(st.cones, st.rms_u);
+                st.note = "engine check";
+                record(st);
+                if (!st.accepted) break;
+            } else {
+                record(st);
+            }
+            m.remove(i);
+        }
+        Reoptimized fin = engine(m.cone_vertices(), m.engine_mu());
+        GreedyOutcome out{std::move(fin.configuration), control::InitialGuess{fin.solve.u, fin.solve.phi, fin.solve.mu}, 0};
+        out.rms_u = rms_log_scale(problem, out.configuration.fields);
+        GreedyStep st;
+        st.removed = 0;
+        st.cones = static_cast<int>(out.configuration.cones.size());
+        st.energy = out.configuration.energy;
+        st.rms_u = out.rms_u;
+        st.total_angle = out.configuration.total_angle;
+        st.accepted = keep(st.cones, st.rms_u);
+        st.note = "engine re-optimisation of the model's result";
+        record(st);
+        if (!st.accepted) return std::nullopt;
+        return out;
+    } catch (const std::exception& e) {
+        GreedyStep st;
+        st.removed = 0;
+        st.note = std::string("model greedy failed: ") + e.what();
+        record(st);
+        return std::nullopt;
+    }
+}
+
+GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBackend& backend,
+                             const ConeConfiguration& start, const control::InitialGuess& start_state,
+                             const control::SolverOptions& solver, int start_candidate,
+                             const std::function<bool(int, double)>& keep, int target, double batch_fraction,
+                             std::vector<GreedyStep>& steps, const std::function<void(const GreedyStep&)>& on_step,
+                             bool start_raw) {
+    GreedyOutcome cur{start, start_state, rms_log_scale(problem, start.fields)};
+    const int chi = problem.geometry().topology().euler_characteristic();
+    const bool needs_a_cone = problem.control_problem().kernel && !has_boundary_sites(problem) && chi != 0;
+    double fraction = batch_fraction;
+    while (static_cast<int>(cur.configuration.cones.size()) > target) {
+        const auto t0 = Clock::now();
+        const auto& cones = cur.configuration.cones;
+        const int n = static_cast<int>(cones.size());
+        const int floor_count = needs_a_cone ? std::max(target, 1) : target;
+        int k = std::max(1, static_cast<int>(fraction * n));
+        k = std::min(k, n - floor_count);
+        if (k <= 0) break;  // Gauss–Bonnet: the last cone carries 2πχ
+        std::vector<size_t> order(cones.size());
+        for (size_t j = 0; j < order.size(); ++j) order[j] = j;
+        std::stable_sort(order.begin(), order.end(),
+                         [&](size_t a, size_t b) { return std::abs(cones[a].angle) < std::abs(cones[b].angle); });
+        GreedyStep st;
+        st.start_candidate = start_candidate;
+        st.start_raw = start_raw;
+        st.removed = k;
+        st.removed_vertex = cones[order[0]].vertex;
+        st.removed_angle = cones[order[0]].angle;
+        st.cones = n - k;
+        std::vector<char> gone(cones.size(), 0);
+        fem::Vector mu = cur.state.mu;
+        for (int j = 0; j < k; ++j) gone[order[j]] = 1;
+        // Spread the removed angles over the kept cones: keeps the Gauss–Bonnet balance of the start.
+        double removed_angle = 0;
+        for (size_t j = 0; j < cones.size(); ++j)
+            if (gone[j]) {
+                removed_angle += cones[j].angle;
+                mu[problem.site_of_vertex(cones[j].vertex)] = 0.0;
+            }
+        std::vector<int> support;
+        for (size_t j = 0; j < cones.size(); ++j)
+            if (!gone[j]) support.push_back(cones[j].vertex);
+        for (int v : support) mu[problem.site_of_vertex(v)] += removed_angle / static_cast<double>(support.size());
+        try {
+            Reoptimized re = reoptimize_on_support(problem, backend, support, control::InitialGuess{cur.state.u, cur.state.phi, mu}, solver);
+            st.energy = re.configuration.energy;
+            st.rms_u = rms_log_scale(problem, re.configuration.fields);
+            st.total_angle = re.configuration.total_angle;
+            st.accepted = keep(st.cones, st.rms_u);
+            st.seconds = since(t0);
+            if (!st.accepted && k > 1) st.note = "batch too large: one at a time from here";
+            steps.push_back(st);
+            if (on_step) on_step(st);
+            if (!st.accepted) {
+                if (k > 1) {
+                    fraction = 0;  // back to single removals from the last accepted set
+                    continue;
+                }
+                break;
+            }
+            cur = GreedyOutcome{std::move(re.configuration), control::InitialGuess{re.solve.u, re.solve.phi, re.solve.mu}, st.rms_u};
+        } catch (const std::exception& e) {
+            st.note = e.what();
+            st.seconds = since(t0);
+            steps.push_back(st);
+            if (on_step) on_step(st);
+            if (k > 1) {
+                fraction = 0;
+                continue;
+            }
+            break;
+        }
+    }
+    return cur;
+}
+
+BudgetResult solve_cone_budget(const BudgetCallbacks& callbacks, control::LinearSolverBackend& backend,
+                               const ConeSolveOptions& solve_options, const BudgetOptions& options) {
+    if (!callbacks.make_problem) throw std::invalid_argument("cone budget: no problem factory");
+    if (options.kind == BudgetOptions::Kind::max_rms_u && !(options.max_rms_u > 0 && std::isfinite(options.max_rms_u)))
+        throw std::invalid_argument("cone budget: the RMS bound must be positive and finite");
+    if (options.kind == BudgetOptions::Kind::max_cones && options.max_cones < 0)
+        throw std::invalid_argument("cone budget: the cone count must be non-negative");
+    if (!(options.lambda_start > 0) || !(options.lambda_factor > 1))
+        throw std::invalid_argument("cone budget: need λ_start > 0 and a λ factor > 1");
+    return Search(callbacks, backend, solve_options, options).run();
+}
+
+}  // namespace madcones::problems

@@ -1,0 +1,91 @@
+// madcones --max-rms-u / --cones as users meet them: the budget in the summary, JSON and
+// results file, the trade-off plot, and refusal of invalid or conflicting budget options.
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "../run_command.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Run = madcones::test::CommandRun;
+Run run(const std::string& args) { return madcones::test::run_command(MADCONES_APP, args); }
+std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
+
+fs::path fresh_dir(const std::string& name) {
+    const fs::path d = fs::temp_directory_path() / name;
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
+double json_number(const std::string& json, const std::string& key) {
+    const auto p = json.find("\"" + key + "\": ");
+    REQUIRE(p != std::string::npos);
+    return std::stod(json.substr(p + key.size() + 4));
+}
+
+}  // namespace
+
+TEST_CASE("max-rms-u run: summary, JSON budget fields, /budget group and the trade-off plot", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_budget");
+    const std::string prefix = (dir / "cow").string();
+    const Run r = run(mesh("cow.off") + " --max-rms-u 0.3 --output " + prefix + " --json");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    // One progress line per candidate on stderr, the winner and its reason in the summary.
+    CHECK(r.err.find("  budget  path") != std::string::npos);
+    CHECK(r.out.find("  budget      RMS u ≤ 0.3") != std::string::npos);
+    CHECK(r.out.find("  winner      ") != std::string::npos);
+    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    CHECK(last.find("\"budget_kind\": \"max_rms_u\"") != std::string::npos);
+    CHECK(last.find("\"budget_met\": true") != std::string::npos);
+    CHECK(json_number(last, "budget_rms_u") <= 0.3);
+    CHECK(json_number(last, "budget_final_cones") == json_number(last, "cones_final"));
+    CHECK(json_number(last, "rms_u_final") == Approx(json_number(last, "budget_rms_u")).epsilon(1e-12));
+    CHECK(last.find("\"budget_path\": [{") != std::string::npos);
+    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt", ".mesh.png", ".convergence.png", ".budget.png"})
+        CHECK(fs::exists(prefix + ext));
+    const std::string check = "/usr/bin/python3 " MADCONES_TESTS_DIR "/check_results.py " + prefix + ".h5 " + prefix + ".xdmf";
+    CHECK(std::system(check.c_str()) == 0);
+    // The cone file holds the budget's answer.
+    std::ifstream cones(prefix + ".cones.txt");
+    std::string line;
+    int count = 0;
+    while (std::getline(cones, line))
+        if (!line.empty() && line[0] != '#') ++count;
+    CHECK(count == static_cast<int>(json_number(last, "budget_final_cones")));
+}
+
+TEST_CASE("cones run: at most N final cones, quiet means no progress lines", "[app]") {
+    const Run r = run(mesh("mushroom.off") + " --cones 5 --json -q");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.err.empty());
+    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    CHECK(json_number(last, "budget_final_cones") <= 5);
+    CHECK(last.find("\"budget_kind\": \"max_cones\"") != std::string::npos);
+}
+
+TEST_CASE("invalid or conflicting budget options are refused with one line and exit 2", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_budget_bad");
+    const std::string out = " --output " + (dir / "r").string();
+    const std::string cow = mesh("cow.off");
+    for (const auto& [args, message] : {std::pair{" --max-rms-u 0", "--max-rms-u"}, std::pair{" --max-rms-u -0.1", "--max-rms-u"},
+                                        std::pair{" --max-rms-u nan", "--max-rms-u"}, std::pair{" --cones -1", "--cones"},
+                                        std::pair{" --cones 2.5", "--cones"},
+                                        std::pair{" --max-rms-u 0.2 --cones 8", "excludes"},
+                                        std::pair{" --cones 8 --no-reoptimize", "--no-reoptimize"},
+                                        std::pair{" --max-rms-u 0.2 --no-cones", "--no-cones"}}) {
+        INFO("madcones cow.off" << args);
+        const Run r = run(cow + args + out);
+        INFO(r.err);
+        CHECK(r.status == 2);
+        CHECK(r.err.rfind("madcones: error: ", 0) == 0);
+        CHECK(r.err.find(message) != std::string::npos);
+        CHECK(std::count(r.err.begin(), r.err.end(), '\n') == 1);
+        CHECK(fs::is_empty(dir));
+    }
+}

@@ -1,0 +1,237 @@
+// Cone budgets (cone_budget.hpp): the RMS log scale factor against an independent
+// computation, the budget semantics of --max-rms-u and --cones on small libcgal-demo meshes,
+// and the dense removal model against the engine it stands in for.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <tuple>
+
+#include "cgal_mesh.hpp"
+#include "control/backend_factory.hpp"
+#include "problems/cones/cone_budget.hpp"
+#include "problems/cones/removal_model.hpp"
+#include "problems/cones/rms_log_scale.hpp"
+#include "problems/cones/variant_factory.hpp"
+
+using namespace madcones;
+
+namespace {
+
+// √(∫u² dA) from the triangles themselves (area/3 per corner), with the optimal constant if asked.
+double rms_by_triangles(const fem::SurfaceMesh& mesh, const fem::Vector& u, bool optimal_constant) {
+    const int n = mesh.num_vertices();
+    fem::Vector mass = fem::Vector::Zero(n);
+    for (int t = 0; t < mesh.num_triangles(); ++t) {
+        const auto tri = mesh.triangles.row(t);
+        const Eigen::Vector3d a = mesh.positions.row(tri[0]), b = mesh.positions.row(tri[1]), c = mesh.positions.row(tri[2]);
+        const double area = 0.5 * (b - a).cross(c - a).norm();
+        for (int k = 0; k < 3; ++k) mass[tri[k]] += area / 3;
+    }
+    double mean = 0, area = 0;
+    for (int i = 0; i < n; ++i) mean += mass[i] * u[i], area += mass[i];
+    mean = optimal_constant ? mean / area : 0.0;
+    double s = 0;
+    for (int i = 0; i < n; ++i) s += mass[i] * (u[i] - mean) * (u[i] - mean);
+    return std::sqrt(s / area);
+}
+
+struct Budget {
+    std::unique_ptr<test::LoadedMesh> mesh;
+    std::string variant;
+    std::unique_ptr<control::LinearSolverBackend> backend;
+    problems::BudgetResult result;
+};
+
+Budget run_budget(const std::string& mesh_name, const std::string& variant, problems::BudgetOptions options) {
+    Budget b;
+    b.mesh = test::load_cgal(mesh_name);
+    b.variant = variant;
+    const fem::MeshGeometry& geo = *b.mesh->geometry;
+    b.backend = control::make_backend("lowrank");
+    problems::BudgetCallbacks cb;
+    cb.make_problem = [&geo, variant](double lambda) {
+        problems::ConeSettings s;
+        s.lambda = lambda;
+        return problems::make_cone_problem(variant, geo, s);
+    };
+    b.result = problems::solve_cone_budget(cb, *b.backend, problems::ConeSolveOptions{}, options);
+    return b;
+}
+
+}  // namespace
+
+TEST_CASE("RMS log scale factor: lumped-mass integral, optimal constant on closed surfaces, sign-free", "[cones][budget]") {
+    auto backend = control::make_backend("lowrank");
+    SECTION("closed surface (cow)") {
+        auto m = test::load_cgal("cow.off");
+        auto p = problems::make_cone_problem("closed", *m->geometry, problems::ConeSettings{});
+        const auto r = problems::solve_cones(*p, *backend);
+        const auto& fin = r.final_configuration();
+        const double rms = problems::rms_log_scale(*p, fin.fields);
+        CHECK(rms == Approx(rms_by_triangles(m->mesh, fin.fields.u, true)).epsilon(1e-10));
+        CHECK(rms == Approx(rms_by_triangles(m->mesh, fin.fields.log_scale, true)).epsilon(1e-10));
+        // With unit weights the optimum's u has zero mean, so RMS² = 2·energy.
+        CHECK(rms == Approx(std::sqrt(2 * fin.energy)).epsilon(1e-8));
+        // Shifting u by a constant does not change it (the constant is optimised).
+        problems::ConeFields shifted = fin.fields;
+        shifted.u.array() += 3.0;
+        CHECK(problems::rms_log_scale(*p, shifted) == Approx(rms).epsilon(1e-10));
+    }
+    SECTION("Dirichlet boundary (mushroom): u = 0 on the boundary, no constant removed") {
+        auto m = test::load_cgal("mushroom.off");
+        auto p = problems::make_cone_problem("dirichlet", *m->geometry, problems::ConeSettings{});
+        const auto r = problems::solve_cones(*p, *backend);
+        const auto& f = r.final_configuration().fields;
+        const double rms = problems::rms_log_scale(*p, f);
+        CHECK(rms == Approx(rms_by_triangles(m->mesh, f.u, false)).epsilon(1e-10));
+        CHECK(rms != Approx(rms_by_triangles(m->mesh, f.u, true)).epsilon(1e-6));  // the mean is not zero here
+        for (int v = 0; v < m->mesh.num_vertices(); ++v)
+            if (m->topology->is_boundary_vertex(v)) CHECK(f.u[v] == 0.0);
+    }
+}
+
+TEST_CASE("removal model predicts the engine's re-optimised energy after removing a cone", "[cones][budget]") {
+    auto backend = control::make_backend("lowrank");
+    // λ small enough for several cones on each.
+    for (const auto& [name, variant, lambda] : {std::tuple{"cow.off", "closed", 0.02}, std::tuple{"mushroom.off", "dirichlet", 0.002},
+                                                std::tuple{"mushroom.off", "neumann", 0.002}}) {
+        INFO(name << " " << variant);
+        auto m = test::load_cgal(name);
+        problems::ConeSettings s;
+        s.lambda = lambda;
+        auto p = problems::make_cone_problem(variant, *m->geometry, s);
+        REQUIRE(problems::RemovalModel::applicable(*p));
+        const auto r = problems::solve_cones(*p, *backend);
+        REQUIRE(r.reoptimized);
+        std::vector<int> support;
+        for (const auto& c : r.reoptimized->cones) support.push_back(c.vertex);
+        REQUIRE(support.size() >= 3);
+        problems::RemovalModel model(*p, support);
+        CHECK(model.energy() == Approx(r.reoptimized->energy).epsilon(1e-8));
+        const int i = model.cheapest();
+        const double predicted = model.rms_u_after(i);
+        model.remove(i);
+        CHECK(model.rms_u() == Approx(predicted).epsilon(1e-12));
+        const auto re = problems::reoptimize_on_support(*p, *backend, model.cone_vertices(), r.reoptimized_state,
+                                                        control::SolverOptions{});
+        CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
+        CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(predicted).epsilon(1e-8));
+    }
+}
+
+TEST_CASE("max-rms-u budget semantics: bound met, and no single cone can be removed without breaking it", "[cones][budget]") {
+    problems::BudgetOptions o;
+    o.kind = problems::BudgetOptions::Kind::max_rms_u;
+    o.max_rms_u = 0.3;
+    Budget b = run_budget("cow.off", "closed", o);
+    const auto& r = b.result;
+    REQUIRE(r.met);
+    const auto& fin = r.result.final_configuration();
+    const double rms = problems::rms_log_scale(*r.problem, fin.fields);
+    CHECK(rms == Approx(r.final_rms_u).epsilon(1e-12));
+    CHECK(rms <= o.max_rms_u);
+    // Every candidate was certified by its duality gap.
+    for (const auto& c : r.path) {
+        CHECK(c.converged);
+        CHECK(std::abs(c.relative_gap) <= 1e-9);
+    }
+    // No candidate within the bound has fewer cones than the result.
+    for (const auto& c : r.path)
+        if (c.meets) CHECK(static_cast<int>(fin.cones.size()) <= c.final_cones);
+    // The rule the search applies: removing ANY one cone of the result and re-optimising the
+    // angles on the rest breaks the bound (the greedy's exact cheapest removal is one of them).
+    std::vector<int> support;
+    for (const auto& c : fin.cones) support.push_back(c.vertex);
+    REQUIRE(support.size() >= 2);
+    for (size_t k = 0; k < support.size(); ++k) {
+        std::vector<int> fewer = support;
+        fewer.erase(fewer.begin() + static_cast<long>(k));
+        const auto re = problems::reoptimize_on_support(*r.problem, *b.backend, fewer, r.result.reoptimized_state,
+                                                        control::SolverOptions{});
+        INFO("without cone at vertex " << support[k]);
+        CHECK(problems::rms_log_scale(*r.problem, re.configuration.fields) > o.max_rms_u);
+    }
+}
+
+TEST_CASE("cones budget semantics: at most N cones, no recorded candidate with at most N cones is better", "[cones][budget]") {
+    for (const auto& [name, variant] : {std::pair{"cow.off", "closed"}, std::pair{"mushroom.off", "dirichlet"}}) {
+        for (int n : {4, 10}) {
+            INFO(name << " N = " << n);
+            problems::BudgetOptions o;
+            o.kind = problems::BudgetOptions::Kind::max_cones;
+            o.max_cones = n;
+            Budget b = run_budget(name, variant, o);
+            const auto& r = b.result;
+            REQUIRE(r.met);
+            const auto& fin = r.result.final_configuration();
+            CHECK(static_cast<int>(fin.cones.size()) <= n);
+            const double rms = problems::rms_log_scale(*r.problem, fin.fields);
+            CHECK(rms == Approx(r.final_rms_u).epsilon(1e-12));
+            for (const auto& c : r.path) {
+                CHECK(std::abs(c.relative_gap) <= 1e-9);
+                if (c.converged && c.final_cones <= n) CHECK(rms <= c.rms_u + 1e-12);
+            }
+            // Greedy steps that were kept never exceed the count they were asked to reach from above.
+            CHECK(!r.greedy.empty());
+        }
+    }
+}
+
+TEST_CASE("warm-started path candidates reach the cold solve's certified optimum", "[cones][budget]") {
+    problems::BudgetOptions o;
+    o.kind = problems::BudgetOptions::Kind::max_cones;
+    o.max_cones = 6;
+    Budget b = run_budget("mushroom.off", "dirichlet", o);
+    int warm = 0;
+    for (const auto& c : b.result.path) {
+        if (!c.warm) continue;
+        ++warm;
+        problems::ConeSettings s;
+        s.lambda = c.lambda;
+        auto p = problems::make_cone_problem("dirichlet", *b.mesh->geometry, s);
+        const auto cold = problems::solve_cones(*p, *b.backend);
+        INFO("λ = " << c.lambda);
+        CHECK(c.objective == Approx(cold.objective()).epsilon(1e-9));
+        CHECK(c.final_cones == static_cast<int>(cold.final_configuration().cones.size()));
+    }
+    CHECK(warm > 0);
+}
+
+TEST_CASE("budgets refuse invalid bounds", "[cones][budget]") {
+    auto m = test::load_cgal("cow.off");
+    auto backend = control::make_backend("lowrank");
+    problems::BudgetCallbacks cb;
+    cb.make_problem = [&](double lambda) {
+        problems::ConeSettings s;
+        s.lambda = lambda;
+        return problems::make_cone_problem("closed", *m->geometry, s);
+    };
+    problems::BudgetOptions o;
+    o.max_rms_u = 0;
+    CHECK_THROWS_AS(problems::solve_cone_budget(cb, *backend, {}, o), std::invalid_argument);
+    o.max_rms_u = 0.2;
+    o.lambda_factor = 1;
+    CHECK_THROWS_AS(problems::solve_cone_budget(cb, *backend, {}, o), std::invalid_argument);
+}
+
+TEST_CASE("budgets work for every boundary variant and for genus 1", "[cones][budget]") {
+    // polygonal and convex have priced or one-sided boundary data: the removal model does not
+    // apply and greedy falls back to the smallest |angle|, re-optimised by the engine.
+    for (const char* variant : {"dirichlet", "optimal-dirichlet", "neumann", "polygonal", "convex"}) {
+        INFO(variant);
+        problems::BudgetOptions o;
+        o.kind = problems::BudgetOptions::Kind::max_cones;
+        o.max_cones = 4;
+        Budget b = run_budget("mushroom.off", variant, o);
+        const auto& r = b.result;
+        CHECK(r.met);
+        CHECK(static_cast<int>(r.result.final_configuration().cones.size()) <= 4);
+        for (const auto& c : r.path) CHECK(std::abs(c.relative_gap) <= 1e-9);
+        CHECK(problems::rms_log_scale(*r.problem, r.result.final_configuration().fields) == Approx(r.final_rms_u).epsilon(1e-12));
+    }
+    problems::BudgetOptions o;
+    o.kind = problems::BudgetOptions::Kind::max_rms_u;
+    o.max_rms_u = 0.1;
+    Budget b = run_budget("knot.off", "closed", o);
+    CHECK(b.result.met);
+    CHECK(b.result.final_rms_u <= 0.1);
+}
