@@ -33,4 +33,13 @@ inline CommandRun run_command(const std::string& program, const std::string& arg
     return r;
 }
 
+// An empty scratch directory under the system's temporary one, named per process (see above).
+inline std::filesystem::path fresh_directory(const std::string& name) {
+    namespace fs = std::filesystem;
+    const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
+    fs::remove_all(d);
+    fs::create_directories(d);
+    return d;
+}
+
 }  // namespace madcones::test

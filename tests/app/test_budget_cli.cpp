@@ -14,12 +14,7 @@ using Run = madcones::test::CommandRun;
 Run run(const std::string& args) { return madcones::test::run_command(MADCONES_APP, args); }
 std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path fresh_dir(const std::string& name) { return madcones::test::fresh_directory(name); }
 
 double json_number(const std::string& json, const std::string& key) {
     const auto p = json.find("\"" + key + "\": ");

@@ -18,12 +18,7 @@ Run run(const std::string& args) { return madcones::test::run_command(MADCONES_A
 
 std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + "/" + name; }
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / name;
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path fresh_dir(const std::string& name) { return madcones::test::fresh_directory(name); }
 
 bool empty_dir(const fs::path& d) { return fs::is_empty(d); }
 

@@ -17,12 +17,7 @@ namespace {
 using Run = madcones::test::CommandRun;
 Run run(const std::string& args) { return madcones::test::run_command(MADCONES_STUDY_APP, args); }
 
-fs::path fresh_dir(const std::string& name) {
-    const fs::path d = fs::temp_directory_path() / (name + "_" + std::to_string(::getpid()));
-    fs::remove_all(d);
-    fs::create_directories(d);
-    return d;
-}
+fs::path fresh_dir(const std::string& name) { return madcones::test::fresh_directory(name); }
 
 void expect_refusal(const std::string& args, const std::string& message, const fs::path& dir, int status = -1) {
     INFO("madcones-study " << args);
