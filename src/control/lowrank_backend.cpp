@@ -1,6 +1,7 @@
 #include "control/lowrank_backend.hpp"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -13,12 +14,44 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
+namespace {
+bool same_matrix(const SparseMatrix& a, const SparseMatrix& b) {
+    if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) return false;
+    if (!a.isCompressed() || !b.isCompressed()) return false;
+    const auto n = a.nonZeros();
+    return std::equal(a.outerIndexPtr(), a.outerIndexPtr() + a.outerSize() + 1, b.outerIndexPtr()) &&
+           std::equal(a.innerIndexPtr(), a.innerIndexPtr() + n, b.innerIndexPtr()) &&
+           std::equal(a.valuePtr(), a.valuePtr() + n, b.valuePtr());
+}
+bool same_vector(const Vector& a, const Vector& b) {
+    return a.size() == b.size() && std::equal(a.data(), a.data() + a.size(), b.data());
+}
+}  // namespace
+
+bool LowRankBackend::same_operators(const ControlProblem& problem) const {
+    if (!problem_ || !has_factor_) return false;
+    const Vector no_kernel;
+    return same_matrix(problem.A, factored_A_) && same_vector(problem.W, factored_W_) &&
+           same_vector(problem.kernel ? *problem.kernel : no_kernel, z_);
+}
+
 void LowRankBackend::setup(const ControlProblem& problem) {
+    // Everything this backend caches (A's factor, the columns G e_i, K's analysis) depends only
+    // on A, W and the kernel. A second solve with the same operators — the re-optimisation on
+    // the merged support, every candidate of a cone budget's λ path — keeps all of it: no
+    // refactorisation, and the columns of the support are already there.
+    const bool reuse = same_operators(problem);
     problem_ = &problem;
     reduced_ = std::make_unique<ReducedSystem>(problem);  // refuses B ≠ I and zero weights
+    bordered_steps_ = factorized_steps_ = columns_computed_ = refinement_rounds_ = 0;
+    column_total_seconds_ = factor_total_seconds_ = 0;
+    reused_setup_ = reuse;
+    if (reuse) return;
+
     const SparseMatrix& A = problem.A;
     if ((A - SparseMatrix(A.transpose())).cwiseAbs().sum() > 1e-12 * A.cwiseAbs().sum())
         throw std::invalid_argument("lowrank backend: the state operator A must be symmetric (K⁻¹ = A⁻¹ W A⁻¹)");
+    has_factor_ = false;
     SparseMatrix factor_matrix = A;
     z_.resize(0);
     ground_ = -1;
@@ -36,12 +69,15 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     if (a_factor_.info() != Eigen::Success)
         throw std::runtime_error("lowrank backend: the Cholesky factorisation of A failed (A not positive definite?)");
     a_factor_nonzeros_ = a_factor_.cholmod().lnz;
+    a_factor_flops_ = a_factor_.cholmod().fl;
     k_analysed_ = false;
     columns_.clear();
     const double bytes = 8.0 * std::max(1, problem.size());
     max_columns_ = static_cast<size_t>(options_.cache_megabytes * 1048576.0 / bytes);
-    bordered_steps_ = factorized_steps_ = columns_computed_ = refinement_rounds_ = 0;
-    column_total_seconds_ = factor_total_seconds_ = 0;
+    factored_A_ = A;
+    factored_A_.makeCompressed();
+    factored_W_ = problem.W;
+    has_factor_ = true;
 }
 
 std::vector<std::pair<std::string, double>> LowRankBackend::counters() const {
@@ -50,7 +86,8 @@ std::vector<std::pair<std::string, double>> LowRankBackend::counters() const {
             {"columns_computed", columns_computed_},
             {"refinement_rounds", refinement_rounds_},
             {"column_seconds", column_total_seconds_},
-            {"factorized_seconds", factor_total_seconds_}};
+            {"factorized_seconds", factor_total_seconds_},
+            {"reused_setup", reused_setup_ ? 1.0 : 0.0}};
 }
 
 Eigen::MatrixXd LowRankBackend::apply_A_inverse(const Eigen::MatrixXd& y) const {
@@ -131,14 +168,20 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     const bool fits = nT <= options_.max_bordered && columns_.size() + new_columns <= max_columns_;
     bool bordered = fits;
     if (fits && new_columns > options_.max_new_columns / 4) {
-        analyse_K();
         const double N = nT + kernel, rounds = options_.refinement_rounds;
         const double column = 8.0 * a_factor_nonzeros_;
         const double dense = (2.0 / 3.0) * N * N * N / 4.0;
         const double estimate = (new_columns + 1 + rounds) * column + dense + 2.0 * n * nT * (1 + rounds);
-        const double factorized = k_factor_flops_ + 4.0 * k_factor_nonzeros_;
-        // New columns are an investment: they serve the following steps too.
-        bordered = estimate <= options_.column_investment * factorized;
+        // New columns are an investment: they serve the following steps too. K = A W⁻¹ A
+        // contains A's pattern and fills more, so factorising A is a lower bound on factorising
+        // K: below it the bordered step wins without paying for K's product and analysis (a
+        // tenth of a small solve's time), and the choice is the same as with K's own count.
+        const double factorized_lower_bound = a_factor_flops_ + 4.0 * a_factor_nonzeros_;
+        if (estimate > options_.column_investment * factorized_lower_bound) {
+            analyse_K();
+            const double factorized = k_factor_flops_ + 4.0 * k_factor_nonzeros_;
+            bordered = estimate <= options_.column_investment * factorized;
+        }
     }
     if (!bordered) return solve_factorized(s);
     if (nT + kernel == 0) {
@@ -179,7 +222,6 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     // iterative refinement against the sparse system itself: residual with K (a sparse product),
     // correction from the same dense LU, while the residual exceeds refinement_tolerance |r|.
     const Eigen::PartialPivLU<Eigen::MatrixXd> lu(H);
-    const SparseMatrix& K = reduced_->pattern();
     // q = G (right − E_S w + E_X λ) + c z. With a Stage II fixed set X (no D to regularise) the
     // multipliers λ are large and nearly cancel, and applying G to that sum loses digits that
     // the cached columns keep (triceratops.off: final KKT residual 1.5e-8 instead of 2e-10), so
@@ -206,7 +248,7 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     const double r_norm = r.lpNorm<Eigen::Infinity>() + 1e-300;
     double previous = std::numeric_limits<double>::infinity();
     for (int round = 0; round < options_.refinement_rounds; ++round) {
-        Vector res = r - K * q - D.cwiseProduct(q);
+        Vector res = r - reduced_->apply_K(q) - D.cwiseProduct(q);
         for (int i : X) res[i] = 0.0;  // rows of fixed indices carry their multipliers
         const double size = res.lpNorm<Eigen::Infinity>();
         if (size <= options_.refinement_tolerance * r_norm || size >= previous) break;

@@ -57,6 +57,7 @@ private:
     void compute_columns(const std::vector<int>& indices);          // cache G e_i, one block solve
     NewtonStep solve_factorized(const NewtonSystem& system);
     void analyse_K();  // symbolic analysis of K (once): pattern and flop count of its factor
+    bool same_operators(const ControlProblem& problem) const;  // A, W, kernel as last factorised
 
     LowRankOptions options_;
     const ControlProblem* problem_ = nullptr;
@@ -71,7 +72,10 @@ private:
     size_t max_columns_ = 0;
     int bordered_steps_ = 0, factorized_steps_ = 0, columns_computed_ = 0, refinement_rounds_ = 0;
     double column_total_seconds_ = 0, factor_total_seconds_ = 0;  // reported, never decided on
-    double a_factor_nonzeros_ = 0;                      // CHOLMOD's lnz of A's factor
+    double a_factor_nonzeros_ = 0, a_factor_flops_ = 0;  // CHOLMOD's lnz and fl of A's factor
+    SparseMatrix factored_A_;  // the operators behind the factor and the cache, to detect reuse
+    Vector factored_W_;
+    bool has_factor_ = false, reused_setup_ = false;
     double k_factor_flops_ = 0, k_factor_nonzeros_ = 0;  // of K's, once analysed
 };
 

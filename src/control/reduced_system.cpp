@@ -12,8 +12,12 @@ ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) 
             "zero tracking weights (a distortion mask) need the unreduced backend (--backend eigen): the reduced "
             "system A W⁻¹ Aᵀ does not exist");
     W_inv_ = problem.W.cwiseInverse();
-    const SparseMatrix At = problem.A.transpose();
-    K_ = (problem.A * W_inv_.asDiagonal() * At).pruned(0.0, 0.0);
+}
+
+const SparseMatrix& ReducedSystem::pattern() const {
+    if (K_.rows() == problem_.size() && problem_.size() > 0) return K_;
+    const SparseMatrix At = problem_.A.transpose();
+    K_ = (problem_.A * W_inv_.asDiagonal() * At).pruned(0.0, 0.0);
     // Every diagonal entry must exist structurally (fixed rows become identity rows).
     SparseMatrix I(K_.rows(), K_.cols());
     I.setIdentity();
@@ -23,6 +27,11 @@ ReducedSystem::ReducedSystem(const ControlProblem& problem) : problem_(problem) 
     for (int c = 0; c < K_.outerSize(); ++c)
         for (int p = K_.outerIndexPtr()[c]; p < K_.outerIndexPtr()[c + 1]; ++p)
             if (K_.innerIndexPtr()[p] == c) diagonal_position_[c] = p;
+    return K_;
+}
+
+Vector ReducedSystem::apply_K(const Vector& v) const {
+    return problem_.A * (W_inv_.asDiagonal() * (problem_.A.transpose() * v)).eval();
 }
 
 ReducedSystem::Split ReducedSystem::split(const NewtonSystem& s) const {
@@ -45,8 +54,8 @@ ReducedSystem::Reduced ReducedSystem::reduce(const NewtonSystem& s) const {
     const int n = problem_.size();
     const Split parts = split(s);
     const Mask& fixed = parts.fixed;
-    Reduced out{K_, Vector(n)};
-    const Vector coupling = K_ * parts.fixed_value;  // moves the known δφ to the right-hand side
+    Reduced out{pattern(), Vector(n)};
+    const Vector coupling = apply_K(parts.fixed_value);  // moves the known δφ to the right-hand side
     for (int i = 0; i < n; ++i) out.rhs[i] = fixed[i] ? parts.fixed_value[i] : parts.rhs[i] - coupling[i];
     double* val = out.matrix.valuePtr();
     for (int c = 0; c < n; ++c)
@@ -64,11 +73,12 @@ NewtonStep ReducedSystem::recover(const NewtonSystem& s, const Vector& dphi) con
     NewtonStep step;
     step.dphi = dphi;
     const Vector t = -s.r_state - problem_.A * (W_inv_.asDiagonal() * s.r_adjoint);
-    const Vector Kd = K_ * dphi;
+    const Vector At_dphi = problem_.A.transpose() * dphi;
+    const Vector Kd = problem_.A * (W_inv_.asDiagonal() * At_dphi).eval();  // K δφ, K not formed
     step.dmu.resize(n);
     for (int i = 0; i < n; ++i)
         step.dmu[i] = s.a[i] == 0.0 ? t[i] - Kd[i] : (s.b[i] * dphi[i] - s.r_control[i]) / s.a[i];
-    step.du = W_inv_.asDiagonal() * (problem_.A.transpose() * dphi + s.r_adjoint);
+    step.du = W_inv_.asDiagonal() * (At_dphi + s.r_adjoint);
     return step;
 }
 

@@ -17,8 +17,12 @@ class ReducedSystem {
 public:
     explicit ReducedSystem(const ControlProblem& problem);
 
-    // Sparsity pattern of K (lower triangle included, full symmetric storage).
-    const SparseMatrix& pattern() const { return K_; }
+    // K itself (lower triangle included, full symmetric storage), every diagonal entry
+    // structurally present. Formed on first use: the product A W⁻¹ Aᵀ is a noticeable part of a
+    // small solve's set-up, and backends that never factorise K (lowrank) need only K·v.
+    const SparseMatrix& pattern() const;
+    // K v without forming K: A (W⁻¹ (Aᵀ v)), fewer operations than with K's denser pattern.
+    Vector apply_K(const Vector& v) const;
 
     struct Reduced {
         SparseMatrix matrix;  // same pattern as K, full symmetric storage
@@ -38,9 +42,9 @@ public:
 
 private:
     const ControlProblem& problem_;
-    SparseMatrix K_;
     Vector W_inv_;
-    std::vector<int> diagonal_position_;  // index into K_'s value array of entry (i, i)
+    mutable SparseMatrix K_;                      // empty until pattern() is first called
+    mutable std::vector<int> diagonal_position_;  // index into K_'s value array of entry (i, i)
 };
 
 }  // namespace madcones::control

@@ -1,6 +1,6 @@
 #include "control/state_solve.hpp"
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <stdexcept>
@@ -26,9 +26,24 @@ Vector solve_state(const ControlProblem& p, const Vector& mu) {
                 if (it.row() == 0 || it.col() == 0) it.valueRef() = (it.row() == it.col()) ? 1.0 : 0.0;
         rhs[0] = 0.0;
     }
-    Eigen::SparseLU<SparseMatrix> lu(A);
-    if (lu.info() != Eigen::Success) throw std::runtime_error("solve_state: state operator is singular");
-    Vector u = lu.solve(rhs);
+    Vector u;
+    // A symmetric positive definite A (every cone problem, grounded) goes to CHOLMOD's
+    // supernodal Cholesky, about ten times faster than a general sparse LU on these meshes;
+    // anything else (or a failed Cholesky: A indefinite) to the LU.
+    const bool symmetric = (A - SparseMatrix(A.transpose())).cwiseAbs().sum() <= 1e-14 * A.cwiseAbs().sum();
+    bool solved = false;
+    if (symmetric) {
+        Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> cholesky(A);
+        if (cholesky.info() == Eigen::Success) {
+            u = cholesky.solve(rhs);
+            solved = cholesky.info() == Eigen::Success && u.allFinite();
+        }
+    }
+    if (!solved) {
+        Eigen::SparseLU<SparseMatrix> lu(A);
+        if (lu.info() != Eigen::Success) throw std::runtime_error("solve_state: state operator is singular");
+        u = lu.solve(rhs);
+    }
     if (p.kernel) {
         const Vector& z = *p.kernel;
         const Vector Wz = p.W.cwiseProduct(z);

@@ -101,6 +101,47 @@ TEST_CASE("lowrank backend: whole solves agree with CHOLMOD and reuse cached col
     CHECK(lowrank.columns_computed() < active_total);
 }
 
+TEST_CASE("lowrank backend: a second solve with the same operators keeps the factor and the columns", "[control][lowrank]") {
+    const SpdData d = spd_data(11, 200);
+    const ControlProblem p = make_problem(d.A, d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(0.05, d.weights));
+    // Same A, W; another regularizer (as the re-optimisation and the λ path pose it).
+    const ControlProblem q = make_problem(d.A, d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(0.08, d.weights));
+    LowRankOptions bordered_only;  // on 200 unknowns factorising K is cheaper than columns
+    bordered_only.column_investment = std::numeric_limits<double>::infinity();
+    LowRankBackend shared(bordered_only);
+    const SolveResult first = solve(p, shared);
+    REQUIRE(first.converged);
+    const SolveResult second = solve(q, shared);
+    const auto reused = [](const LowRankBackend& b) {
+        for (const auto& [name, value] : b.counters())
+            if (name == "reused_setup") return value;
+        return -1.0;
+    };
+    CHECK(reused(shared) == 1.0);
+    const int columns_second = shared.columns_computed();
+    LowRankBackend fresh(bordered_only);
+    const SolveResult alone = solve(q, fresh);
+    CHECK(reused(fresh) == 0.0);
+    REQUIRE(second.converged);
+    REQUIRE(alone.converged);
+    // The answer does not depend on the cache …
+    CHECK(second.certificate.primal == Approx(alone.certificate.primal).epsilon(1e-12));
+    CHECK(relative_difference(second.mu, alone.mu) <= 1e-9);
+    // … but the work does: columns of the first solve's active sets are not recomputed.
+    INFO("columns: second solve " << columns_second << ", fresh " << fresh.columns_computed() << ", bordered " << fresh.bordered_steps() << ", factorised " << fresh.factorized_steps());
+    CHECK(columns_second < fresh.columns_computed());
+    // Another W is another K: nothing may be kept.
+    const ControlProblem other = make_problem(d.A, 1.1 * d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(0.05, d.weights));
+    LowRankBackend again;
+    (void)solve(p, again);
+    const SolveResult changed = solve(other, again);
+    CHECK(reused(again) == 0.0);
+    CholmodBackend reference;
+    const SolveResult want = solve(other, reference);
+    REQUIRE(changed.converged);
+    CHECK(changed.certificate.primal == Approx(want.certificate.primal).epsilon(1e-12));
+}
+
 TEST_CASE("lowrank backend refuses what it cannot represent", "[control][lowrank]") {
     const SpdData d = spd_data(2, 20);
     ControlProblem p = make_problem(d.A, d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(1.0, d.weights));

@@ -40,7 +40,12 @@ double min_angle(const Vec3& a, const Vec3& b, const Vec3& c) {
         const Vec3 u = q - p, v = r - p;
         return std::atan2(u.cross(v).norm(), u.dot(v));
     };
-    return std::min({angle(a, b, c), angle(b, c, a), angle(c, a, b)});
+    // The smallest angle is the one opposite the shortest edge (law of sines): one atan2
+    // instead of three, in the decimation's innermost test.
+    const double ab = (b - a).squaredNorm(), bc = (c - b).squaredNorm(), ca = (a - c).squaredNorm();
+    if (bc <= ab && bc <= ca) return angle(a, b, c);
+    if (ca <= ab) return angle(b, c, a);
+    return angle(c, a, b);
 }
 
 // Binary module, the decimation's only constraint besides OpenMesh's topological tests:
