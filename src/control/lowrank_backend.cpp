@@ -225,13 +225,16 @@ NewtonStep LowRankBackend::solve(const NewtonSystem& s) {
     // q = G (right − E_S w + E_X λ) + c z. With a Stage II fixed set X (no D to regularise) the
     // multipliers λ are large and nearly cancel, and applying G to that sum loses digits that
     // the cached columns keep (triceratops.off: final KKT residual 1.5e-8 instead of 2e-10), so
-    // there q is combined from the columns. In Stage I (X empty) one more application of G (two
-    // solve pairs with A's factor) replaces the combination, which reads n·|T| numbers and was
-    // the largest single cost of a --multires solve on bunny00.off (14%).
+    // there q is combined from the columns. In Stage I (X empty) the cheaper of the two: the
+    // combination reads n·|T| numbers (the largest single cost of a --multires solve on
+    // bunny00.off, 14%, when |T| is in the hundreds), one more application of G costs four
+    // triangular solves with A's factor (≈ 8 lnz flops) — the combination wins below
+    // |T| ≈ 4 lnz / n, about 100 on these meshes, which is most late steps.
+    const bool combine = nX > 0 || 2.0 * n * nT <= 8.0 * a_factor_nonzeros_;
     auto bordered_solution = [&](const Vector& right, const Vector& Gright, const Vector& sol_rhs) {
         const Vector sol = lu.solve(sol_rhs);
         Vector q;
-        if (nX > 0) {
+        if (combine) {
             q = Gright;
             for (int b = 0; b < nT; ++b) q += (b < nS ? -sol[b] : sol[b]) * *cols[b];
         } else {
