@@ -578,9 +578,13 @@ int main(int argc, char** argv) {
             const SparseMatrix L = closed ? ground(cp.A, 0) : cp.A;  // A = L_II for the Dirichlet variant
             SparseMatrix K = (cp.A * cp.W.cwiseInverse().asDiagonal() * SparseMatrix(cp.A.transpose())).pruned(0.0, 0.0);
             if (closed) K = ground(K, 0);
-            const CholeskyTiming cl = time_cholesky(L, reps, budget);
-            const CholeskyTiming ck = time_cholesky(K, reps, budget);
-            const CholeskyTiming ck_metis = time_cholesky(K, reps, budget, CHOLMOD_METIS);
+            // The floor is the denominator of every ratio and takes a fraction of a second: its
+            // median over at least floor_reps repetitions, so that one unlucky measurement on a
+            // shared machine does not move every ratio of the table (seen: 0.08 – 0.2 s on one mesh).
+            const int floor_reps = std::max(reps, 7);
+            const CholeskyTiming cl = time_cholesky(L, floor_reps, budget);
+            const CholeskyTiming ck = time_cholesky(K, floor_reps, budget);
+            const CholeskyTiming ck_metis = time_cholesky(K, floor_reps, budget, CHOLMOD_METIS);
             std::snprintf(line, sizeof line, "| %s | %d | %.3g / %.3g | %.3g / %.3g | %.4f / %.4f | %.2f |\n",
                           name.c_str(), ck.n, ck.lnz, ck_metis.lnz, ck.flops, ck_metis.flops, ck.numeric(),
                           ck_metis.numeric(), ck_metis.numeric() / ck.numeric());
