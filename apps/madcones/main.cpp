@@ -63,6 +63,15 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.01, 1.0))
         ->capture_default_str();
     cli.add_flag("--budget-cold", o.budget_cold, "budget: solve every candidate from zero (no λ warm start)");
+    cli.add_flag("--budget-no-reweight", o.budget_no_reweight,
+                 "budget: no iteratively reweighted measure-norm rounds as extra greedy starts");
+    cli.add_option("--budget-reweight-epsilon", o.budget_reweight_epsilon,
+                   "budget: ε of the reweighted rounds' w = 1/(|μ| + ε), relative to the mean raw cone angle")
+        ->check(CLI::Range(1e-6, 100.0))
+        ->capture_default_str();
+    cli.add_option("--budget-reweight-rounds", o.budget_reweight_rounds, "budget: number of reweighted convex solves")
+        ->check(CLI::Range(0, 20))
+        ->capture_default_str();
     cli.add_flag("--budget-weakest", o.budget_weakest, "budget: greedy removes the smallest |angle| (not the exact cheapest removal)");
     auto* cones_opt = cli.add_option("--cones", max_cones, "budget: the lowest RMS log scale factor with at most N final cones")
         ->check(CLI::Range(0, 1000000))

@@ -34,6 +34,8 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"budget_kind", std::string(o.max_rms_u ? "max_rms_u" : o.max_cones ? "max_cones" : "none")},
         {"budget_max_rms_u", o.max_rms_u.value_or(NAN)},
         {"budget_max_cones", I(o.max_cones.value_or(-1))},
+        {"budget_reweight_rounds", I(o.budget_no_reweight ? 0 : o.budget_reweight_rounds)},
+        {"budget_reweight_epsilon", o.budget_reweight_epsilon},
         {"feature_size_weights", I(o.feature_size_weights)},
         {"feature_size_epsilon", o.feature_size_epsilon},
         {"cone_weight_file", o.cone_weight_file},

@@ -16,6 +16,7 @@
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
 #include "problems/cones/multires.hpp"
+#include "problems/cones/reweighting.hpp"
 #include "problems/cones/rms_log_scale.hpp"
 #include "problems/cones/variant_factory.hpp"
 
@@ -118,6 +119,8 @@ std::string json_budget(const problems::BudgetResult& b) {
         const auto& c = b.path[k];
         JsonObject j;
         j.add("origin", c.origin)
+            .add("reweight_round", c.reweight_round)
+            .add("reweighted_from", c.reweighted_from)
             .add("lambda", c.lambda)
             .add("raw_cones", c.raw_cones)
             .add("final_cones", c.final_cones)
@@ -235,6 +238,11 @@ int run(const RunOptions& o) {
             s.lambda = lambda;
             return problems::make_cone_problem(o.variant, geo, s);
         };
+        cb.make_weighted_problem = [&](double lambda, const fem::Vector& factor) {
+            problems::ConeSettings s = problems::reweighted_settings(base, factor);
+            s.lambda = lambda;
+            return problems::make_cone_problem(o.variant, geo, s);
+        };
         if (o.multires)
             cb.cold_solve = [&](const problems::ConeProblem& p, const problems::ConeSolveOptions& so) {
                 return problems::solve_cones_multires(p, *backend, so, o.multires_levels);
@@ -254,6 +262,8 @@ int run(const RunOptions& o) {
         bo.exact_removal = !o.budget_weakest;
         bo.rich_factor = o.budget_rich;
         bo.rich_rms_factor = o.budget_rich_rms;
+        bo.reweight_rounds = o.budget_no_reweight ? 0 : o.budget_reweight_rounds;
+        bo.reweight_epsilon = o.budget_reweight_epsilon;
         budget = problems::solve_cone_budget(cb, *backend, opt, bo);
     } else {
         direct = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report)

@@ -22,6 +22,9 @@ struct RunOptions {
     bool budget_cold = false;
     double budget_rich = 8;           // problems::BudgetOptions::rich_factor
     double budget_rich_rms = 1.0;     // problems::BudgetOptions::rich_rms_factor
+    bool budget_no_reweight = false;  // no iteratively reweighted rounds (problems::BudgetOptions::reweight_rounds = 0)
+    double budget_reweight_epsilon = 0.1;  // problems::BudgetOptions::reweight_epsilon
+    int budget_reweight_rounds = 3;        // problems::BudgetOptions::reweight_rounds
     bool budget_weakest = false;      // greedy by smallest |angle| instead of the exact removal model         // no warm starts (to measure what they buy)
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;

@@ -64,6 +64,19 @@ TEST_CASE("cones run: at most N final cones, quiet means no progress lines", "[a
     CHECK(last.find("\"budget_kind\": \"max_cones\"") != std::string::npos);
 }
 
+TEST_CASE("reweighted rounds appear in the budget path and --budget-no-reweight removes them", "[app]") {
+    const Run with = run(mesh("cow.off") + " --max-rms-u 0.3 --json -q");
+    const Run without = run(mesh("cow.off") + " --max-rms-u 0.3 --json -q --budget-no-reweight");
+    INFO(with.err << without.err);
+    REQUIRE(with.status == 0);
+    REQUIRE(without.status == 0);
+    const auto lw = with.out.substr(with.out.rfind("\n{") + 1), ln = without.out.substr(without.out.rfind("\n{") + 1);
+    CHECK(lw.find("\"origin\": \"reweighted\"") != std::string::npos);
+    CHECK(ln.find("\"origin\": \"reweighted\"") == std::string::npos);
+    // Reweighting only adds greedy starts: never more cones than without it.
+    CHECK(json_number(lw, "budget_final_cones") <= json_number(ln, "budget_final_cones"));
+}
+
 TEST_CASE("invalid or conflicting budget options are refused with one line and exit 2", "[app]") {
     const fs::path dir = fresh_dir("madcones_cli_budget_bad");
     const std::string out = " --output " + (dir / "r").string();

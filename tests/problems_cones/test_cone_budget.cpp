@@ -9,6 +9,7 @@
 #include "control/backend_factory.hpp"
 #include "problems/cones/cone_budget.hpp"
 #include "problems/cones/removal_model.hpp"
+#include "problems/cones/reweighting.hpp"
 #include "problems/cones/rms_log_scale.hpp"
 #include "problems/cones/variant_factory.hpp"
 
@@ -183,7 +184,7 @@ TEST_CASE("warm-started path candidates reach the cold solve's certified optimum
     Budget b = run_budget("mushroom.off", "dirichlet", o);
     int warm = 0;
     for (const auto& c : b.result.path) {
-        if (!c.warm) continue;
+        if (!c.warm || c.origin == "reweighted") continue;  // other weights: certified by their own gap
         ++warm;
         problems::ConeSettings s;
         s.lambda = c.lambda;
@@ -234,4 +235,88 @@ TEST_CASE("budgets work for every boundary variant and for genus 1", "[cones][bu
     Budget b = run_budget("knot.off", "closed", o);
     CHECK(b.result.met);
     CHECK(b.result.final_rms_u <= 0.1);
+}
+
+TEST_CASE("reweighting weights: 1/(|μ| + ε), ε relative to the mean cone angle, previous penalty kept", "[cones][budget]") {
+    auto m = test::load_cgal("mushroom.off");
+    auto backend = control::make_backend("lowrank");
+    problems::ConeSettings s;
+    s.lambda = 0.05;
+    auto p = problems::make_cone_problem("dirichlet", *m->geometry, s);
+    const auto r = problems::solve_cones(*p, *backend);
+    const fem::Vector& mu = r.solve.mu;
+    const auto w = problems::reweight_from(*p, mu, 0.1, 1e-12);
+    double sum = 0, plain = 0, weighted = 0;
+    int count = 0;
+    for (int k = 0; k < p->num_sites(); ++k) {
+        if (p->site_kind(k) != problems::SiteKind::cone) continue;
+        const double a = std::abs(mu[k]), f = w.factor[p->site_vertex(k)];
+        if (a > 1e-12) sum += a, ++count;
+        plain += a;
+        weighted += f * a;
+        CHECK(f == Approx(w.scale / (a + w.epsilon)).epsilon(1e-14));
+    }
+    REQUIRE(count > 1);
+    CHECK(w.epsilon == Approx(0.1 * sum / count).epsilon(1e-12));
+    CHECK(weighted == Approx(plain).epsilon(1e-12));
+    // The strongest cone is the cheapest site, an empty site the dearest.
+    int strongest = 0;
+    for (int k = 0; k < p->num_sites(); ++k)
+        if (std::abs(mu[k]) > std::abs(mu[strongest])) strongest = k;
+    CHECK(w.factor[p->site_vertex(strongest)] == Approx(w.factor.minCoeff()).epsilon(1e-14));
+    CHECK(w.factor.maxCoeff() == Approx(w.scale / w.epsilon).epsilon(1e-12));
+    CHECK_THROWS_AS(problems::reweight_from(*p, fem::Vector::Zero(p->num_sites()), 0.1), std::invalid_argument);
+}
+
+TEST_CASE("reweighted rounds are certified and never make the budget's answer worse", "[cones][budget]") {
+    struct Case {
+        const char* mesh;
+        const char* variant;
+        problems::BudgetOptions::Kind kind;
+        double bound;
+    };
+    for (const Case& k : {Case{"cow.off", "closed", problems::BudgetOptions::Kind::max_rms_u, 0.3},
+                          Case{"mushroom.off", "dirichlet", problems::BudgetOptions::Kind::max_rms_u, 0.1},
+                          Case{"cow.off", "closed", problems::BudgetOptions::Kind::max_cones, 6},
+                          Case{"mushroom.off", "dirichlet", problems::BudgetOptions::Kind::max_cones, 4}}) {
+        const bool rms = k.kind == problems::BudgetOptions::Kind::max_rms_u;
+        INFO(k.mesh << (rms ? " --max-rms-u " : " --cones ") << k.bound);
+        problems::BudgetOptions o;
+        o.kind = k.kind;
+        o.max_rms_u = k.bound;
+        o.max_cones = static_cast<int>(k.bound);
+        o.reweight_rounds = 3;
+        Budget with = run_budget(k.mesh, k.variant, o);
+        o.reweight_rounds = 0;
+        Budget without = run_budget(k.mesh, k.variant, o);
+        REQUIRE(with.result.met);
+        REQUIRE(without.result.met);
+        int rounds = 0;
+        for (size_t i = 0; i < with.result.path.size(); ++i) {
+            const auto& c = with.result.path[i];
+            if (c.origin != "reweighted") continue;
+            ++rounds;
+            CHECK(c.converged);
+            CHECK(std::abs(c.relative_gap) <= 1e-9);
+            CHECK(c.reweight_round == rounds);
+            CHECK(c.reweighted_from >= 0);
+            CHECK(c.reweighted_from < static_cast<int>(i));
+            CHECK(c.reweight_epsilon > 0);
+        }
+        CHECK(rounds >= 1);
+        for (const auto& c : without.result.path) CHECK(c.origin != "reweighted");
+        const int cw = static_cast<int>(with.result.result.final_configuration().cones.size());
+        const int cn = static_cast<int>(without.result.result.final_configuration().cones.size());
+        if (rms) {
+            CHECK(with.result.final_rms_u <= k.bound);
+            CHECK(cw <= cn);
+            if (cw == cn) CHECK(with.result.final_rms_u <= without.result.final_rms_u + 1e-12);
+        } else {
+            CHECK(cw <= k.bound);
+            CHECK(with.result.final_rms_u <= without.result.final_rms_u + 1e-12);
+        }
+        // The reported numbers are the final configuration's, on the winner's (possibly weighted) problem.
+        CHECK(problems::rms_log_scale(*with.result.problem, with.result.result.final_configuration().fields) ==
+              Approx(with.result.final_rms_u).epsilon(1e-12));
+    }
 }

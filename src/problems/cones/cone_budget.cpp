@@ -8,6 +8,8 @@
 #include <stdexcept>
 
 #include "problems/cones/removal_model.hpp"
+#include "problems/cones/reweighting.hpp"
+#include "problems/cones/variant_factory.hpp"
 #include "problems/cones/rms_log_scale.hpp"
 
 namespace madcones::problems {
@@ -26,6 +28,7 @@ bool has_boundary_sites(const ConeProblem& p) {
 struct Stored {
     std::unique_ptr<ConeProblem> problem;
     ConeResult result;
+    fem::Vector factor;  // reweighted: the factor on w_R per vertex (empty: 1)
 };
 
 class Search {
@@ -39,6 +42,7 @@ public:
         out_.kind = o_.kind;
         out_.bound = o_.kind == BudgetOptions::Kind::max_rms_u ? o_.max_rms_u : static_cast<double>(o_.max_cones);
         path_search();
+        reweight();
         choose_and_greedy();
         out_.seconds = since(t0);
         return std::move(out_);
@@ -54,21 +58,37 @@ private:
         int best = -1;
         double d = std::numeric_limits<double>::infinity();
         for (size_t i = 0; i < store_.size(); ++i) {
-            if (!store_[i].result.solve.converged) continue;
+            if (!store_[i].result.solve.converged || store_[i].factor.size()) continue;  // other weights
             const double di = std::abs(std::log(out_.path[i].lambda / lambda));
             if (di < d) d = di, best = static_cast<int>(i);
         }
         return best;
     }
 
-    int evaluate(double lambda, const std::string& origin) {
+    // A reweighted round: w_R times `factor` (from candidate `weights_from`'s μ), warm-started
+    // from candidate `warm_from` (the round before).
+    struct Round {
+        const Reweighting& weights;
+        int weights_from, warm_from, number;
+    };
+
+    // A candidate at λ; a reweighted round if `round` is given.
+    int evaluate(double lambda, const std::string& origin, const Round* round = nullptr) {
         const auto t0 = Clock::now();
+        const fem::Vector* factor = round ? &round->weights.factor : nullptr;
+        const int warm_from = round ? round->warm_from : -1;
         Stored s;
-        s.problem = cb_.make_problem(lambda);
+        s.problem = factor ? weighted_problem(lambda, *factor) : cb_.make_problem(lambda);
+        if (factor) s.factor = *factor;
         BudgetCandidate c;
         c.origin = origin;
         c.lambda = lambda;
-        const int from = o_.warm_start ? nearest(lambda) : -1;
+        if (round) {
+            c.reweight_round = round->number;
+            c.reweighted_from = round->weights_from;
+            c.reweight_epsilon = round->weights.epsilon;
+        }
+        const int from = !o_.warm_start ? -1 : factor ? warm_from : nearest(lambda);
         int solves = 0;
         bool done = false;
         if (from >= 0) {
@@ -77,7 +97,7 @@ private:
             const ConeResult& prev = store_[from].result;
             ConeSolveOptions w = so_;
             w.solver.gammas = o_.warm_gammas;
-            w.initial = control::InitialGuess{prev.solve.u, prev.solve.phi * (lambda / out_.path[from].lambda), prev.solve.mu};
+            w.initial = control::InitialGuess{prev.solve.u, scaled_phi(from, *s.problem, s.factor, lambda), prev.solve.mu};
             s.result = solve_cones(*s.problem, backend_, w);
             solves += s.result.solve.linear_solves;
             done = s.result.solve.converged;
@@ -106,6 +126,29 @@ private:
         store_.push_back(std::move(s));
         if (cb_.on_candidate) cb_.on_candidate(c);
         return static_cast<int>(out_.path.size()) - 1;
+    }
+
+    std::unique_ptr<ConeProblem> weighted_problem(double lambda, const fem::Vector& factor) const {
+        if (cb_.make_weighted_problem) return cb_.make_weighted_problem(lambda, factor);
+        const ConeProblem& first = *store_.front().problem;
+        ConeSettings s = reweighted_settings(first.settings(), factor);
+        s.lambda = lambda;
+        return make_cone_problem(first.variant(), first.geometry(), s);
+    }
+
+    // Candidate `from`'s φ moved into the box |φ_k| ≤ λ w_k of `problem`: scaled per site by the
+    // ratio of the boxes, so φ ∈ ∂R(μ) still holds exactly (only the state equation is off).
+    fem::Vector scaled_phi(int from, const ConeProblem& problem, const fem::Vector& factor, double lambda) const {
+        const Stored& prev = store_[from];
+        fem::Vector phi = prev.result.solve.phi * (lambda / out_.path[from].lambda);
+        if (!factor.size() && !prev.factor.size()) return phi;
+        for (int k = 0; k < problem.num_sites(); ++k) {
+            if (problem.site_kind(k) != SiteKind::cone) continue;
+            const int v = problem.site_vertex(k);
+            const double now = factor.size() ? factor[v] : 1.0, before = prev.factor.size() ? prev.factor[v] : 1.0;
+            phi[k] *= now / before;
+        }
+        return phi;
     }
 
     // Candidates meet the budget at large λ for max_cones and at small λ for max_rms_u. The
@@ -294,6 +337,85 @@ private:
         }
     }
 
+    static bool reweighted(const BudgetCandidate& c) { return c.reweight_round > 0; }
+
+    // Greedy start (b): the largest-λ "rich" candidate of the unweighted path (raw RMS u within
+    // the bound, or at least rich_factor·N raw cones); max_cones falls back to the richest one.
+    int rich_start() const {
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        int rich = -1;
+        for (size_t i = 0; i < out_.path.size(); ++i) {
+            const auto& c = out_.path[i];
+            if (!reweighted(c) && is_rich(c) && (rich < 0 || c.lambda > out_.path[rich].lambda)) rich = static_cast<int>(i);
+        }
+        if (rich < 0 && !rms) {  // no candidate had rich_factor·N raw cones: the richest one
+            for (size_t i = 0; i < out_.path.size(); ++i)
+                if (out_.path[i].converged && !reweighted(out_.path[i]) &&
+                    (rich < 0 || out_.path[i].raw_cones > out_.path[rich].raw_cones))
+                    rich = static_cast<int>(i);
+            if (rich >= 0 && out_.path[rich].raw_cones <= o_.max_cones) rich = -1;
+        }
+        return rich;
+    }
+
+    // The rich start; without one (max_rms_u: the path crossed the bound before any raw
+    // optimum met it, e.g. camelhead) the best unweighted candidate within the bound, which is
+    // greedy start (a).
+    int reweight_start() const {
+        if (const int rich = rich_start(); rich >= 0) return rich;
+        if (o_.kind != BudgetOptions::Kind::max_rms_u) return -1;
+        const auto within = ranked([](const BudgetCandidate& c) { return c.meets && !reweighted(c); }, true);
+        return within.empty() ? -1 : within.front();
+    }
+
+    // Reweighted rounds from the start's μ at its λ (reweighting.hpp): the start is where the
+    // greedy thins from, so the rounds compete with that thinning on equal terms. Each round is
+    // sparser than the one before; a round that misses the bound (max_rms_u) or keeps at most N
+    // raw cones (max_cones) has gone too far (armadillo: 62 → 40 → 37 cones at RMS 0.21 → 0.23),
+    // so the next round re-solves from the same weights at λ / √factor instead. Stops when a
+    // round does not converge or its raw support equals the previous one (a fixed point).
+    void reweight() {
+        if (o_.reweight_rounds <= 0) return;
+        const int start = reweight_start();
+        if (start < 0) return;
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        int prev = start, warm = start;
+        double lambda = out_.path[start].lambda;
+        for (int k = 1; k <= o_.reweight_rounds; ++k) {
+            Reweighting w;
+            try {
+                w = reweight_from(*store_[prev].problem, store_[prev].result.solve.mu, o_.reweight_epsilon, so_.cone_tolerance);
+            } catch (const std::invalid_argument&) {
+                return;  // no cone to reweight from
+            }
+            const Round round{w, prev, warm, k};
+            const int i = evaluate(lambda, "reweighted", &round);
+            if (!out_.path[i].converged) return;
+            warm = i;
+            // Too far: max_rms_u misses the bound; max_cones has no more than N raw cones left
+            // for the greedy to choose from.
+            const bool too_sparse = rms ? !out_.path[i].meets : out_.path[i].raw_cones <= o_.max_cones;
+            if (too_sparse && o_.reweight_adapt_lambda) {
+                lambda /= std::sqrt(o_.lambda_factor);
+                continue;
+            }
+            if (same_support(store_[i].result.raw, store_[prev].result.raw)) return;
+            prev = i;
+        }
+    }
+
+    static bool same_support(const ConeConfiguration& a, const ConeConfiguration& b) {
+        if (a.cones.size() != b.cones.size()) return false;
+        for (size_t j = 0; j < a.cones.size(); ++j)
+            if (a.cones[j].vertex != b.cones[j].vertex) return false;
+        return true;
+    }
+
+    std::string label(int i) const {
+        const auto& c = out_.path[i];
+        return "candidate " + std::to_string(i) + (reweighted(c) ? " (reweighted round " + std::to_string(c.reweight_round) + ")" : "");
+    }
+
     void choose_and_greedy() {
         const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
         const auto within = ranked([](const BudgetCandidate& c) { return c.meets; }, rms);
@@ -302,25 +424,17 @@ private:
         if (o_.greedy) {
             // Starts: (a) max_rms_u the best candidate's final cones; max_cones the candidate with
             // the fewest final cones above N. (b) The raw support of the largest-λ "rich" candidate
-            // (raw RMS u within the bound, or at least 2N raw cones).
-            int a = best;
+            // (raw RMS u within the bound, or at least 2N raw cones). (a)–(c) are chosen among the
+            // unweighted candidates, so reweighting only adds starts (d) and never loses one.
+            const auto plain_within = ranked([](const BudgetCandidate& c) { return c.meets && !reweighted(c); }, rms);
+            int a = plain_within.empty() ? -1 : plain_within.front();
             if (!rms) {
-                const auto above = ranked([](const BudgetCandidate& c) { return !c.meets; }, true);
+                const auto above = ranked([](const BudgetCandidate& c) { return !c.meets && !reweighted(c); }, true);
                 a = above.empty() ? -1 : above.front();
             }
             if (a >= 0)
                 if (auto o = thin(a, false)) outcomes.push_back(std::move(*o));
-            int rich = -1;
-            for (size_t i = 0; i < out_.path.size(); ++i) {
-                const auto& c = out_.path[i];
-                if (is_rich(c) && (rich < 0 || c.lambda > out_.path[rich].lambda)) rich = static_cast<int>(i);
-            }
-            if (rich < 0 && !rms) {  // no candidate had 2N raw cones: the richest one
-                for (size_t i = 0; i < out_.path.size(); ++i)
-                    if (out_.path[i].converged && (rich < 0 || out_.path[i].raw_cones > out_.path[rich].raw_cones))
-                        rich = static_cast<int>(i);
-                if (rich >= 0 && out_.path[rich].raw_cones <= o_.max_cones) rich = -1;
-            }
+            const int rich = rich_start();
             if (rich >= 0)
                 if (auto o = thin(rich, true)) outcomes.push_back(std::move(*o));
             if (!rms && rich >= 0) {
@@ -328,12 +442,20 @@ private:
                 int deep = -1;
                 for (size_t i = 0; i < out_.path.size(); ++i) {
                     const auto& c = out_.path[i];
-                    if (!c.converged || c.lambda >= out_.path[rich].lambda || !model_fits(c.raw_cones, true)) continue;
+                    if (!c.converged || reweighted(c) || c.lambda >= out_.path[rich].lambda || !model_fits(c.raw_cones, true)) continue;
                     if (c.raw_cones <= o_.max_cones) continue;
                     if (deep < 0 || c.lambda < out_.path[deep].lambda) deep = static_cast<int>(i);
                 }
                 if (deep >= 0)
                     if (auto o = thin(deep, true)) outcomes.push_back(std::move(*o));
+            }
+            // (d) every reweighted round: its raw support, and its final cones where they can help.
+            for (size_t i = 0; i < out_.path.size(); ++i) {
+                const auto& c = out_.path[i];
+                if (!reweighted(c) || !c.converged) continue;
+                if (auto o = thin(static_cast<int>(i), true)) outcomes.push_back(std::move(*o));
+                if (rms ? c.meets : c.final_cones > o_.max_cones)
+                    if (auto o = thin(static_cast<int>(i), false)) outcomes.push_back(std::move(*o));
             }
         }
         // The best greedy outcome within the budget, if it beats the best candidate.
@@ -374,15 +496,15 @@ private:
             out_.winner = pick;
             out_.final_rms_u = out_.path[pick].rms_u;
         }
-        char buf[400];
+        char buf[600];
         const auto& w = out_.path[out_.winner];
         if (bg)
-            std::snprintf(buf, sizeof buf, "greedy removal from candidate %d's %s (λ = %.4g) to %d cones, RMS u %.4f: %s",
-                          out_.winner, bg->raw ? "raw support" : "final cones", w.lambda, cones_of(*bg), bg->g.rms_u,
+            std::snprintf(buf, sizeof buf, "greedy removal from %s's %s (λ = %.4g) to %d cones, RMS u %.4f: %s",
+                          label(out_.winner).c_str(), bg->raw ? "raw support" : "final cones", w.lambda, cones_of(*bg), bg->g.rms_u,
                           rms ? "fewer cones than any candidate within the bound; removing its weakest cone breaks it"
                               : "lower RMS u than every candidate on the path with at most N cones");
         else if (out_.met)
-            std::snprintf(buf, sizeof buf, "candidate %d (λ = %.4g): %d cones, RMS u %.4f, %s", out_.winner, w.lambda,
+            std::snprintf(buf, sizeof buf, "%s (λ = %.4g): %d cones, RMS u %.4f, %s", label(out_.winner).c_str(), w.lambda,
                           w.final_cones, w.rms_u,
                           rms ? "the fewest cones within the bound; greedy removal found no smaller set"
                               : "the lowest RMS u among candidates with at most N cones; greedy removal did no better");

@@ -8,8 +8,8 @@
 //      λ), each convex solve warm-started from the previous optimum with a shortened γ schedule
 //      (cold solve if that fails), every candidate certified (its duality gap is recorded);
 //   2. bisection in log λ between the two path candidates that bracket the budget;
-//   3. greedy removal, re-optimising after each step, from up to three starts: (a) a
-//      candidate's final cones (max_rms_u: the best candidate within the bound; max_cones: the
+//   3. greedy removal, re-optimising after each step, from up to three starts (and step 4's):
+//      (a) a candidate's final cones (max_rms_u: the best candidate within the bound; max_cones: the
 //      one with the fewest cones above N); (b) the raw, unmerged support of the largest-λ
 //      "rich" candidate (raw optimum within the bound; max_cones: ≥ rich_factor·N raw cones);
 //      (c) max_cones only: a raw support two path steps further down ("deep": both signs of
@@ -19,6 +19,13 @@
 //      (re-optimised) without breaking it (with the exact model and unit distortion weights;
 //      otherwise this holds for the cone greedy tried last); max_cones removes down to N. A greedy result wins
 //      only if it beats every candidate (fewer cones; or lower RMS u with ≤ N cones).
+//   4. (between 2 and 3, reweight_rounds > 0) an iteratively reweighted measure norm
+//      (reweighting.hpp) from the greedy's raw start (max_rms_u without one: the best candidate
+//      within the bound): a few rounds at its λ (halved after a round that went too far), each
+//      a certified convex solve with cone weights from the previous μ; every round is a
+//      candidate ("reweighted") and its supports more greedy starts. The other starts are
+//      chosen among the unweighted candidates as before, so the answer is never worse than
+//      without.
 // For max_cones the quantity compared is the RMS u; with unit distortion weights it is
 // √(2·energy), so this is also the lowest energy.
 #include <functional>
@@ -58,10 +65,20 @@ struct BudgetOptions {
     // Richer supports give the greedy more sites to choose from (doc/cone-budgets.md).
     double rich_factor = 8.0;
     double rich_rms_factor = 1.0;
+    // Iteratively reweighted measure norm (reweighting.hpp): rounds from the raw greedy start
+    // (0: off), and ε relative to the previous optimum's mean raw cone angle.
+    int reweight_rounds = 3;
+    double reweight_epsilon = 0.1;
+    // After a round that went too far (max_rms_u: misses the bound; max_cones: ≤ N raw cones),
+    // the next one uses λ / √lambda_factor (same weights) instead of reweighting from it.
+    bool reweight_adapt_lambda = true;
 };
 
 struct BudgetCandidate {
-    std::string origin;  // "path", "bisection", "deep"
+    std::string origin;  // "path", "bisection", "deep", "reweighted"
+    int reweight_round = 0;     // reweighted: 1, 2, … (0 otherwise)
+    int reweighted_from = -1;   // reweighted: the candidate whose μ gave the weights
+    double reweight_epsilon = 0;  // reweighted: ε of its weights (radians)
     double lambda = 0;
     int raw_cones = 0, final_cones = 0;
     double energy = 0;       // final configuration, ½uᵀM_E u
@@ -109,6 +126,10 @@ struct BudgetResult {
 // for cold solves (e.g. multires). `progress` sees each candidate and greedy step as it is done.
 struct BudgetCallbacks {
     std::function<std::unique_ptr<ConeProblem>(double lambda)> make_problem;
+    // The same with the cone weights w_R multiplied by `factor` (per vertex) for the reweighted
+    // rounds; optional: by default make_cone_problem(variant, geometry, reweighted_settings(...))
+    // of the first candidate's problem, which is right unless make_problem sets more than ConeSettings.
+    std::function<std::unique_ptr<ConeProblem>(double lambda, const fem::Vector& factor)> make_weighted_problem;
     std::function<ConeResult(const ConeProblem&, const ConeSolveOptions&)> cold_solve;
     std::function<void(const BudgetCandidate&)> on_candidate;
     std::function<void(const GreedyStep&)> on_greedy;

@@ -16,6 +16,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
     f.set_attribute("/budget", "winner", static_cast<std::int64_t>(b.winner));
     f.set_attribute("/budget", "winner_from_greedy", static_cast<std::int64_t>(b.winner_greedy));
     f.set_attribute("/budget", "winner_from_raw_support", static_cast<std::int64_t>(b.winner_raw_start));
+    f.set_attribute("/budget", "winner_origin", b.winner >= 0 ? b.path[b.winner].origin : std::string());
     f.set_attribute("/budget", "winner_lambda", b.winner >= 0 ? b.path[b.winner].lambda : 0.0);
     f.set_attribute("/budget", "final_cones", static_cast<std::int64_t>(b.result.final_configuration().cones.size()));
     f.set_attribute("/budget", "final_rms_u", b.final_rms_u);
@@ -25,7 +26,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
     std::vector<int> origin, raw, fin, conv, warm, solves, meets;
     std::vector<double> lambda, energy, rms_u, raw_rms, angle, obj, gap, rgap, secs;
     for (const auto& c : b.path) {
-        origin.push_back(c.origin == "path" ? 0 : c.origin == "bisection" ? 1 : 2);
+        origin.push_back(c.origin == "path" ? 0 : c.origin == "bisection" ? 1 : c.origin == "deep" ? 2 : 3);
         lambda.push_back(c.lambda);
         raw.push_back(c.raw_cones);
         fin.push_back(c.final_cones);
@@ -59,9 +60,16 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
                                    {"seconds", secs},
                                    {"meets_budget", meets}});
     f.set_attribute("/budget/path", "description",
-                    "one row per candidate in the order computed; origin 0 = λ path, 1 = bisection, 2 = deep (richer support below the path for --cones); cones, energy, "
+                    "one row per candidate in the order computed; origin 0 = λ path, 1 = bisection, 2 = deep (richer support below the path for --cones), 3 = reweighted "
+                    "(iteratively reweighted measure norm at the rich start's λ; rounds in order, attribute "
+                    "reweighted_from, ε in reweight_epsilon); cones, energy, "
                     "rms_u and total angle of the final (merged + re-optimised) configuration; objective and duality "
                     "gap of its certified convex solve");
+    // Reweighted rounds: which candidate's μ gave the weights (−1: not reweighted) and their ε.
+    std::vector<double> from, eps;
+    for (const auto& c : b.path) from.push_back(c.reweighted_from), eps.push_back(c.reweight_epsilon);
+    f.set_attribute("/budget/path", "reweighted_from", from);
+    f.set_attribute("/budget/path", "reweight_epsilon", eps);
 
     std::vector<int> start, start_raw, removed_count, vertex, cones, acc;
     std::vector<double> removed, genergy, grms, gangle, gsecs;
