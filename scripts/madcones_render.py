@@ -121,12 +121,13 @@ def render_convergence(f, path, dpi=110):
 
 
 def render_budget(f, path, dpi=110):
-    """Cones against RMS u of the whole budget search: the λ path, bisection, greedy steps."""
+    """Cones against RMS u of the whole budget search: λ path, bisection, reweighted rounds, greedy."""
     b = f["/budget"]
     p = b["path"][...]
     g = b["greedy"][...]
     fig, ax = plt.subplots(figsize=(6.4, 4.6))
-    for origin, marker, label in ((0, "o", "λ path"), (1, "s", "bisection"), (2, "D", "deep (--cones)")):
+    for origin, marker, label in ((0, "o", "λ path"), (1, "s", "bisection"), (2, "D", "deep (--cones)"),
+                                  (3, "P", "reweighted measure norm")):
         sel = p[p["origin"] == origin]
         if len(sel):
             ax.scatter(sel["rms_u"], sel["final_cones"], marker=marker, label=label, zorder=3)
