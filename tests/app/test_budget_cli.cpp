@@ -77,6 +77,23 @@ TEST_CASE("reweighted rounds appear in the budget path and --budget-no-reweight 
     CHECK(json_number(lw, "budget_final_cones") <= json_number(ln, "budget_final_cones"));
 }
 
+TEST_CASE("an unmet budget exits 4 and still writes the closest candidate, flagged as not met", "[app]") {
+    // RMS u ≤ 1e-4 needs a cone at almost every vertex: the λ path ends before reaching it.
+    const fs::path dir = fresh_dir("madcones_cli_budget_unmet");
+    const std::string prefix = (dir / "mushroom").string();
+    const Run r = run(mesh("mushroom.off") + " --max-rms-u 1e-4 --output " + prefix + " --json -q --no-pictures");
+    INFO(r.err);
+    CHECK(r.status == 4);
+    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    CHECK(last.find("\"budget_met\": false") != std::string::npos);
+    CHECK(last.find("budget NOT met") != std::string::npos);
+    CHECK(json_number(last, "budget_rms_u") > 1e-4);
+    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt"}) CHECK(fs::exists(prefix + ext));
+    const std::string met = "/usr/bin/python3 -c \"import h5py,sys; sys.exit(int(h5py.File('" + prefix +
+                            ".h5')['/budget'].attrs['met']))\"";
+    CHECK(std::system(met.c_str()) == 0);  // exit status = the attribute: 0 = not met
+}
+
 TEST_CASE("invalid or conflicting budget options are refused with one line and exit 2", "[app]") {
     const fs::path dir = fresh_dir("madcones_cli_budget_bad");
     const std::string out = " --output " + (dir / "r").string();
