@@ -28,9 +28,11 @@
 //
 //   bench_backends [--backends cholmod,eigen,petsc,lowrank,lowrank+multires] [--lambda 0.5] [--reps 3] [--budget 60]
 //                  [--stage2-max-vertices 20000] [--stage2-max-iterations 200] [--no-breakdown]
-//                  [--no-stage2] [--history] [--refine K] [MESH...]
+//                  [--no-stage2] [--history] [--refine K] [--intermediate-tolerance ETA] [MESH...]
 //   --refine K: solve each mesh after K rounds of 1→4 midpoint refinement (≥ 1M faces from
 //   bunny00 with K = 2).
+//   --intermediate-tolerance ETA: the inexact continuation's tolerance for every run (default
+//   SolverOptions'; 0 solves every γ exactly, the paper's Algorithm 1).
 #include <Eigen/CholmodSupport>
 #include <cmath>
 #include <cstdio>
@@ -309,7 +311,7 @@ int usage(const char* argv0) {
     std::fprintf(stderr,
                  "usage: %s [--backends cholmod,eigen,petsc,lowrank,lowrank+multires,…] [--lambda L] [--reps R] [--budget S]\n"
                  "          [--stage2-max-vertices N] [--stage2-max-iterations K] [--no-breakdown] [--no-stage2]\n"
-                 "          [--history] [--refine K] [MESH...]\n",
+                 "          [--history] [--refine K] [--intermediate-tolerance ETA] [MESH...]\n",
                  argv0);
     return 2;
 }
@@ -333,6 +335,7 @@ int main(int argc, char** argv) {
     int reps = 3, stage2_max_vertices = 20000, stage2_max_iterations = 200;
     bool breakdown = true, stage2 = true, history = false;
     int refine = 0;
+    double intermediate_tolerance = control::SolverOptions{}.intermediate_tolerance;  // 0: every γ exactly
     std::vector<fs::path> meshes;
     for (int i = 1; i < argc; ++i) {
         const std::string a = argv[i];
@@ -344,6 +347,7 @@ int main(int argc, char** argv) {
         else if (a == "--stage2-max-vertices" && has) stage2_max_vertices = std::atoi(argv[++i]);
         else if (a == "--stage2-max-iterations" && has) stage2_max_iterations = std::atoi(argv[++i]);
         else if (a == "--refine" && has) refine = std::max(0, std::atoi(argv[++i]));
+        else if (a == "--intermediate-tolerance" && has) intermediate_tolerance = std::atof(argv[++i]);
         else if (a == "--no-breakdown") breakdown = false;
         else if (a == "--no-stage2") stage2 = false;
         else if (a == "--history") history = true;
@@ -426,6 +430,7 @@ int main(int argc, char** argv) {
                     auto backend = control::make_backend(backend_name);
                     SetupTimer timed(*backend);
                     problems::ConeSolveOptions opt;
+                    opt.solver.intermediate_tolerance = intermediate_tolerance;
                     problems::ConeResult res;
                     problems::MultiresReport levels;
                     bench::reset_peak_rss();

@@ -80,6 +80,11 @@ int main(int argc, char** argv) {
         ->check(CLI::IsMember(problems::variant_names()))
         ->capture_default_str();
     cli.add_option("-s,--steps", o.steps, "Moreau–Yosida steps N: γ = 10⁰ … 10⁻ᴺ")->check(CLI::Range(0, 30))->capture_default_str();
+    cli.add_option("--intermediate-tolerance", o.intermediate_tolerance,
+                   "continuation: stop each γ but the last once its residual is below this fraction of the next γ's "
+                   "(0: solve every γ exactly, as the paper's Algorithm 1)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     cli.add_flag("--stage2-only", o.stage2_only, "skip the Moreau–Yosida continuation (to measure what it buys)");
     cli.add_flag("--multires", o.multires, "start the continuation on decimated copies of the mesh (§6.3; same optimum)");
     cli.add_option("--multires-levels", o.multires_levels, "meshes in the --multires hierarchy, the input included")->check(CLI::Range(1, 10))->capture_default_str();

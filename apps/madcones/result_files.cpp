@@ -25,6 +25,7 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"backend", o.backend},
         {"steps", I(o.steps)},
         {"stage2_only", I(o.stage2_only)},
+        {"intermediate_tolerance", o.intermediate_tolerance},
         {"cone_tolerance", o.cone_tolerance},
         {"reoptimize", I(o.reoptimize)},
         {"allow_cones", I(o.allow_cones)},

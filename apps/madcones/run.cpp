@@ -159,6 +159,7 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
         .add("kkt_residual", c.kkt_residual())
         .add("linear_solves", r.solve.linear_solves)
         .add("rejected_gammas", r.solve.rejected_gammas)
+        .add("inexact_gammas", r.solve.inexact_gammas)
         .add("schedule_extensions", r.solve.schedule_extensions)
         .add("converged", r.solve.converged)
         .add("backend", r.solve.backend)
@@ -216,6 +217,7 @@ int run(const RunOptions& o) {
     auto backend = control::make_backend(backend_name);
     problems::ConeSolveOptions opt;
     opt.solver.gammas = o.stage2_only ? std::vector<double>{} : control::SolverOptions::geometric_schedule(o.steps);
+    opt.solver.intermediate_tolerance = o.intermediate_tolerance;
     opt.cone_tolerance = o.cone_tolerance;
     opt.reoptimize = o.reoptimize;
     if (!o.quiet) {

@@ -28,6 +28,7 @@ struct RunOptions {
     bool budget_weakest = false;      // greedy by smallest |angle| instead of the exact removal model         // no warm starts (to measure what they buy)
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
+    double intermediate_tolerance = 1e-3;  // control::SolverOptions::intermediate_tolerance
     bool multires = false; int multires_levels = 4;  // coarse-to-fine warm start (doc/multires.md)
     double cone_tolerance = 1e-12;
     bool reoptimize = true;

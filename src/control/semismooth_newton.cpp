@@ -99,8 +99,9 @@ public:
     }
 
     // Runs one stage to convergence; returns true if it converged.
+    // `intermediate`: γ is followed by a smaller γ of the schedule (SolverOptions::intermediate_tolerance).
     bool run(Iterate& x, double gamma, int max_iterations, bool stop_on_cycle = false,
-             int max_damped_steps = std::numeric_limits<int>::max()) {
+             int max_damped_steps = std::numeric_limits<int>::max(), bool intermediate = false) {
         const int stage = gamma > 0 ? 1 : 2;
         if (stage == 1) {
             apply_regularized_control(x, gamma);
@@ -132,8 +133,14 @@ public:
             // In Stage II there is no such amplification, so a stalled iteration with a large
             // residual is not accepted as converged there.
             const bool unchanged = it > 0 && rec.changes == 0 && last_full_step && std::isfinite(res);
-            const bool converged =
+            // Inexact continuation (SolverOptions::intermediate_tolerance): close enough for a γ
+            // that only starts the next one.
+            const bool close_enough = intermediate && it > 0 && last_full_step &&
+                                      res <= opt_.intermediate_tolerance * next_gamma_jump(x, gamma);
+            const bool solved =
                 res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
+            const bool converged = solved || close_enough;
+            stopped_early_ = converged && !solved;
             previous_ = active;
             // Stage II's step depends on the active set only, so meeting an earlier set again
             // (not the last one: that is convergence) means it will cycle for ever. Only an
@@ -158,7 +165,20 @@ public:
         }
     }
 
+    // Whether the last run() stopped on the inexact-continuation test rather than at the solution.
+    bool stopped_early() const { return stopped_early_; }
+
 private:
+    // The state residual that moving the iterate to γ/10 creates (the warm start of
+    // ContinuationDriver::continue_to shifts φ by −0.9γ sμ): 0.9γ‖A W⁻¹Aᵀ(sμ)‖∞. A residual far
+    // below it means further Newton steps at this γ refine what the next γ changes anyway.
+    double next_gamma_jump(const Iterate& x, double gamma) const {
+        Vector s_mu(p_.num_controls());
+        for (int j = 0; j < p_.num_controls(); ++j) s_mu[j] = p_.my_weight(j) * x.mu[j];
+        const Vector v = W_pinv_.cwiseProduct(p_.A.transpose() * p_.apply_B(s_mu));
+        return 0.9 * gamma * (p_.A * v).lpNorm<Eigen::Infinity>();
+    }
+
     // Off the subspace (Aᵀφ)_i = 0 at masked indices (after a warm-start shift of φ) Θ_γ is not
     // the pre-dual; a full Newton step satisfies these linear equations exactly.
     bool violates_mask_constraint(const Evaluation& e) const {
@@ -245,6 +265,7 @@ private:
     Clock::time_point t0_;
     Vector target_, g_, W_pinv_;
     double scale_ = 1.0;
+    bool stopped_early_ = false;
 };
 
 }  // namespace
@@ -265,8 +286,11 @@ public:
         double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
         for (double gamma : options_.gammas) {
             if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
+            const bool intermediate = gamma != options_.gammas.back();
             if (last_gamma_ == 0.0 || gamma >= last_gamma_ || options_.gamma_attempt_iterations <= 0) {
-                converged = continue_to(gamma, options_.max_iterations) && converged;
+                converged = continue_to(gamma, options_.max_iterations, false, std::numeric_limits<int>::max(),
+                                        intermediate) &&
+                            converged;
                 last_gamma_ = gamma;
                 continue;
             }
@@ -284,12 +308,18 @@ public:
                 const bool can_refine = step / 2 >= options_.min_gamma_step;
                 const Iterate saved = x_;
                 const double saved_previous = previous_gamma_;
+                const bool saved_inexact = last_stopped_early_;
                 const int solves_before = result_.linear_solves;
                 const int damped_cap = can_refine ? options_.gamma_attempt_iterations : std::numeric_limits<int>::max();
-                const bool ok = continue_to(next, options_.max_iterations, false, damped_cap);
+                const bool ok =
+                    continue_to(next, options_.max_iterations, false, damped_cap, intermediate || next > gamma);
                 if (!ok && can_refine) {
                     x_ = saved;
                     previous_gamma_ = saved_previous;
+                    // The crawl may come from the inexact start: finish the last γ exactly first.
+                    // (Measured: solving every later γ exactly as well gave back most of the
+                    // savings — bunny00 99 → 113 solves — and helped nowhere.)
+                    if (saved_inexact) continue_to(last_gamma_, options_.max_iterations);
                     step /= 2;
                     ++result_.rejected_gammas;
                     continue;
@@ -326,7 +356,7 @@ public:
 
 private:
     bool continue_to(double gamma, int max_iterations, bool stop_on_cycle = false,
-                     int max_damped_steps = std::numeric_limits<int>::max()) {
+                     int max_damped_steps = std::numeric_limits<int>::max(), bool intermediate = false) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
         // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
@@ -339,7 +369,10 @@ private:
         }
         x_.u = problem_.state_from_adjoint(x_.phi, x_.u);
         previous_gamma_ = gamma;
-        return loop_.run(x_, gamma, max_iterations, stop_on_cycle, max_damped_steps);
+        const bool ok = loop_.run(x_, gamma, max_iterations, stop_on_cycle, max_damped_steps, intermediate);
+        last_stopped_early_ = loop_.stopped_early();
+        result_.inexact_gammas += last_stopped_early_;
+        return ok;
     }
 
     const ControlProblem& problem_;
@@ -349,6 +382,7 @@ private:
     SolveResult& result_;
     double previous_gamma_ = 0.0;  // the warm start (or zero) solves the exact conditions
     double last_gamma_ = 0.0;      // the last γ the schedule solved
+    bool last_stopped_early_ = false;  // the last continue_to stopped on the inexact test
 };
 
 }  // namespace

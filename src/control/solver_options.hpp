@@ -40,6 +40,11 @@ struct SolverOptions {
     int stage2_attempt_iterations = 8;
     int max_schedule_extensions = 6;
     double tolerance = 1e-13;      // on residual ∞-norms, relative to the data scale ‖f‖∞
+    // Inexact continuation: a γ of the schedule other than the last is only a starting point for
+    // the next one (paper §6.3), so its Newton iteration stops once the residual is below this
+    // fraction of the residual the next decade's shift of γ creates, ≈ γ‖K(sμ)‖∞ (see
+    // NewtonLoop::run). 0: solve every γ to `tolerance` (the paper's Algorithm 1).
+    double intermediate_tolerance = 1e-3;
     bool line_search = true;       // Stage I: Armijo backtracking on the regularised pre-dual Θ_γ
     std::function<void(const IterationRecord&)> monitor;  // called for every iteration
 
@@ -53,6 +58,7 @@ struct SolveResult {
     int linear_solves = 0;
     int schedule_extensions = 0;  // γ added after the schedule by the Stage II safeguard
     int rejected_gammas = 0;      // γ attempts abandoned by the adaptive schedule (their steps count)
+    int inexact_gammas = 0;       // γ left on the inexact-continuation test (intermediate_tolerance)
     double seconds = 0;
     double solve_seconds = 0;  // part of `seconds` spent in the backend
     bool converged = false;

@@ -15,12 +15,16 @@ TEST_CASE("lowrank backend: same certified optimum as cholmod on ill-conditioned
     INFO(mesh);
     auto m = test::load_cgal(mesh);
     auto problem = problems::make_cone_problem("auto", *m->geometry, problems::ConeSettings{});
+    // Both solve every γ exactly: the inexact continuation's exits depend on round-off, so with
+    // it the two backends can take different paths (triceratops: one rejected γ with lowrank).
+    problems::ConeSolveOptions exact;
+    exact.solver.intermediate_tolerance = 0.0;
     auto reference_backend = control::make_backend("cholmod");
-    const auto reference = problems::solve_cones(*problem, *reference_backend);
+    const auto reference = problems::solve_cones(*problem, *reference_backend, exact);
     REQUIRE(reference.solve.converged);
 
     control::LowRankBackend lowrank;
-    const auto r = problems::solve_cones(*problem, lowrank);
+    const auto r = problems::solve_cones(*problem, lowrank, exact);
     REQUIRE(r.solve.converged);
     CHECK(r.objective() == Approx(reference.objective()).epsilon(1e-9));
     // The certificate's KKT residual of these ill-conditioned optima varies with the path's

@@ -84,6 +84,9 @@ TEST_CASE("adaptive schedule: a crawling γ is rejected and split, the optimum i
     auto backend = control::make_backend("cholmod");
     problems::ConeSolveOptions adaptive, plain;
     plain.solver.gamma_attempt_iterations = 0;
+    // Every γ solved exactly in both, so that only the schedule differs (the inexact
+    // continuation changes both paths; it has its own test).
+    adaptive.solver.intermediate_tolerance = plain.solver.intermediate_tolerance = 0.0;
     const auto a = problems::solve_cones(*problem, *backend, adaptive);
     const auto p = problems::solve_cones(*problem, *backend, plain);
     INFO("adaptive: " << a.solve.linear_solves << " solves, " << a.solve.rejected_gammas << " rejected; plain: "
@@ -112,4 +115,32 @@ TEST_CASE("a cube: one cone of π/2 at each corner, zero distortion, post-proces
     REQUIRE(r.reoptimized.has_value());
     CHECK(r.merged.cones.size() == 8);
     CHECK(r.reoptimized->energy < 1e-12);
+}
+
+TEST_CASE("inexact continuation: the same certified optimum with fewer linear solves", "[cones][schedule]") {
+    // SolverOptions::intermediate_tolerance (engine.md, "Inexact continuation"): every γ but the
+    // last stops once its residual is 1e-3 of the jump the next γ creates. Measured (lowrank):
+    // cow 34 → 26, bull 34 → 24, homer 37 → 26, lion-head 30 → 23 solves.
+    const std::string mesh = GENERATE(std::string("cow.off"), std::string("bull.off"), std::string("homer.off"),
+                                      std::string("lion-head.off"));
+    INFO(mesh);
+    auto m = test::load_cgal(mesh);
+    auto problem = problems::make_cone_problem("auto", *m->geometry, {});
+    auto backend = control::make_backend("lowrank");
+    problems::ConeSolveOptions inexact, exact;
+    exact.solver.intermediate_tolerance = 0.0;
+    REQUIRE(inexact.solver.intermediate_tolerance > 0.0);  // the default
+    const auto a = problems::solve_cones(*problem, *backend, inexact);
+    const auto e = problems::solve_cones(*problem, *backend, exact);
+    INFO("inexact: " << a.solve.linear_solves << " solves, " << a.solve.inexact_gammas << " γ left early; exact: "
+                     << e.solve.linear_solves);
+    REQUIRE(a.solve.converged);
+    REQUIRE(e.solve.converged);
+    CHECK(a.solve.inexact_gammas >= 1);
+    CHECK(e.solve.inexact_gammas == 0);
+    CHECK(a.objective() == Approx(e.objective()).epsilon(1e-10));
+    CHECK(a.raw.cones.size() == e.raw.cones.size());
+    CHECK(a.solve.certificate.relative_gap() <= 1e-9);
+    CHECK(a.solve.certificate.kkt_residual() <= 1e-10);
+    CHECK(a.solve.linear_solves + 4 <= e.solve.linear_solves);
 }
