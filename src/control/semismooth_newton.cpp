@@ -134,8 +134,11 @@ public:
             // residual is not accepted as converged there.
             const bool unchanged = it > 0 && rec.changes == 0 && last_full_step && std::isfinite(res);
             // Inexact continuation (SolverOptions::intermediate_tolerance): close enough for a γ
-            // that only starts the next one.
-            const bool close_enough = intermediate && it > 0 && last_full_step &&
+            // that only starts the next one. At least two Newton steps: at large γ (K ≫ D/γ) the
+            // first step leaves a residual far below the jump whatever the active set (measured:
+            // one step sufficed on most meshes but left bunny00 with 75 factorised steps of 99
+            // instead of 26 of 81, nefertiti 108 solves instead of 90).
+            const bool close_enough = intermediate && it >= 2 && last_full_step &&
                                       res <= opt_.intermediate_tolerance * next_gamma_jump(x, gamma);
             const bool solved =
                 res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));

@@ -120,7 +120,7 @@ TEST_CASE("a cube: one cone of π/2 at each corner, zero distortion, post-proces
 TEST_CASE("inexact continuation: the same certified optimum with fewer linear solves", "[cones][schedule]") {
     // SolverOptions::intermediate_tolerance (engine.md, "Inexact continuation"): every γ but the
     // last stops once its residual is 1e-3 of the jump the next γ creates. Measured (lowrank):
-    // cow 34 → 26, bull 34 → 24, homer 37 → 26, lion-head 30 → 23 solves.
+    // cow 34 → 25, bull 34 → 24, homer 37 → 28, lion-head 30 → 24 solves.
     const std::string mesh = GENERATE(std::string("cow.off"), std::string("bull.off"), std::string("homer.off"),
                                       std::string("lion-head.off"));
     INFO(mesh);
