@@ -16,7 +16,6 @@
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
 #include "problems/cones/multires.hpp"
-#include "problems/cones/reweighting.hpp"
 #include "problems/cones/rms_log_scale.hpp"
 #include "problems/cones/variant_factory.hpp"
 
@@ -240,11 +239,8 @@ int run(const RunOptions& o) {
             s.lambda = lambda;
             return problems::make_cone_problem(o.variant, geo, s);
         };
-        cb.make_weighted_problem = [&](double lambda, const fem::Vector& factor) {
-            problems::ConeSettings s = problems::reweighted_settings(base, factor);
-            s.lambda = lambda;
-            return problems::make_cone_problem(o.variant, geo, s);
-        };
+        // The reweighted rounds' problems: BudgetCallbacks' default (the first candidate's
+        // variant and settings with the weights applied) is what this app would build.
         if (o.multires)
             cb.cold_solve = [&](const problems::ConeProblem& p, const problems::ConeSolveOptions& so) {
                 return problems::solve_cones_multires(p, *backend, so, o.multires_levels);

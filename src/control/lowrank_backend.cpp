@@ -12,9 +12,8 @@ namespace madcones::control {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-}  // namespace
 
-namespace {
+// Exact equality of the operators behind a factor (LowRankBackend::setup reuses it then).
 bool same_matrix(const SparseMatrix& a, const SparseMatrix& b) {
     if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) return false;
     if (!a.isCompressed() || !b.isCompressed()) return false;
