@@ -59,6 +59,11 @@ void add_solver_options(CLI::App& cmd, study::StudySolverOptions& o, bool with_l
         ->check(CLI::IsMember(problems::variant_names()))
         ->capture_default_str();
     cmd.add_option("-s,--steps", o.steps, "Moreau–Yosida steps N: γ = 10⁰ … 10⁻ᴺ")->check(CLI::Range(0, 30))->capture_default_str();
+    cmd.add_option("--intermediate-tolerance", o.intermediate_tolerance,
+                   "continuation: stop each γ but the last once its residual is below this fraction of the next γ's "
+                   "(0: solve every γ exactly, as the paper's Algorithm 1)")
+        ->check(CLI::Range(0.0, 1.0))
+        ->capture_default_str();
     cmd.add_flag("--stage2-only", o.stage2_only, "skip the Moreau–Yosida continuation");
     cmd.add_flag("--multires", o.multires, "start each solve's continuation on decimated copies of its mesh (§6.3)");
     cmd.add_option("--multires-levels", o.multires_levels, "meshes in the --multires hierarchy, the solved one included")

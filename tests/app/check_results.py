@@ -73,7 +73,8 @@ def main(h5_path, xdmf_path):
               "index_base"]:
         check(a in f["/mesh"].attrs, "mesh attribute " + a)
     check(f["/mesh"].attrs["vertices"] == n, "vertex count attribute")
-    for a in ["lambda", "variant", "backend", "steps", "cone_tolerance", "reoptimize", "angle_lower", "angle_upper"]:
+    for a in ["lambda", "variant", "backend", "steps", "intermediate_tolerance", "cone_tolerance", "reoptimize",
+              "angle_lower", "angle_upper"]:
         check(a in f["/parameters"].attrs, "parameter " + a)
     fields = ["log_scale_factor", "u_paper", "mu", "phi", "boundary_curvature", "angle_defect",
               "final_log_scale_factor", "final_mu"]

@@ -56,7 +56,7 @@ TEST_CASE("main job writes every result file and a JSON summary", "[app]") {
     // Last line of stdout is one JSON object with the documented keys.
     const auto last = r.out.substr(r.out.rfind('{'));
     for (const char* key : {"vertices", "faces", "variant", "lambda", "objective", "energy", "total_angle_over_pi", "cones",
-                            "duality_gap", "kkt_residual", "linear_solves", "seconds", "cones_final", "energy_final",
+                            "duality_gap", "kkt_residual", "linear_solves", "inexact_gammas", "seconds", "cones_final", "energy_final",
                             "total_angle_final_over_pi"})
         CHECK(last.find(std::string("\"") + key + "\":") != std::string::npos);
     CHECK(last.find("\"variant\": \"dirichlet\"") != std::string::npos);

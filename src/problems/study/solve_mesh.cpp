@@ -50,6 +50,7 @@ SolveRecord solve_mesh(const fem::SurfaceMesh& mesh, const StudySolverOptions& o
     auto backend = control::make_backend(posed.backend);
     ConeSolveOptions opt;
     opt.solver.gammas = o.stage2_only ? std::vector<double>{} : control::SolverOptions::geometric_schedule(o.steps);
+    opt.solver.intermediate_tolerance = o.intermediate_tolerance;
     opt.solver.monitor = monitor;
     opt.cone_tolerance = o.cone_tolerance;
     opt.reoptimize = o.reoptimize;

@@ -10,6 +10,7 @@ struct StudySolverOptions {
     double lambda = 0.5;           // on the unit-area mesh
     int steps = 10;                // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
+    double intermediate_tolerance = 1e-3;  // control::SolverOptions::intermediate_tolerance (0: every γ exactly)
     bool multires = false;
     int multires_levels = 4;
     double cone_tolerance = 1e-12;
