@@ -144,6 +144,7 @@ public:
                 res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
             const bool converged = solved || close_enough;
             stopped_early_ = converged && !solved;
+            rec.left_early = stopped_early_;
             previous_ = active;
             // Stage II's step depends on the active set only, so meeting an earlier set again
             // (not the last one: that is convergence) means it will cycle for ever. Only an

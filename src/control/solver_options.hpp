@@ -21,6 +21,7 @@ struct IterationRecord {
     double step_length = 0;   // line-search factor applied to that step
     double solve_seconds = 0; // time in the linear-solver backend for that step
     double elapsed = 0;       // seconds since the solve started
+    bool left_early = false;  // Stage I: this γ was left here on the inexact-continuation test
 };
 
 struct SolverOptions {

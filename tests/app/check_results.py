@@ -107,7 +107,8 @@ def main(h5_path, xdmf_path):
             "changes", "step_norm", "step_length", "solve_seconds", "elapsed_seconds"]
     check(list(h.dtype.names) == cols, "history columns")
     check(len(h) > 0 and h["stage"][-1] in (1, 2), "history rows")
-    for a in ["total_seconds", "solve_seconds", "linear_solver_seconds", "linear_solves", "backend"]:
+    for a in ["total_seconds", "solve_seconds", "linear_solver_seconds", "linear_solves", "rejected_gammas",
+              "inexact_gammas", "schedule_extensions", "backend"]:
         check(a in f["/timings"].attrs, "timing " + a)
 
     if "/budget" in f:

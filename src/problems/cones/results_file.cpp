@@ -165,6 +165,9 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     f.set_attribute("/timings", "linear_solver_seconds", r.solve.solve_seconds);
     f.set_attribute("/timings", "linear_solves", static_cast<std::int64_t>(r.solve.linear_solves));
     f.set_attribute("/timings", "reoptimization_linear_solves", static_cast<std::int64_t>(r.reoptimization_linear_solves));
+    f.set_attribute("/timings", "rejected_gammas", static_cast<std::int64_t>(r.solve.rejected_gammas));
+    f.set_attribute("/timings", "inexact_gammas", static_cast<std::int64_t>(r.solve.inexact_gammas));
+    f.set_attribute("/timings", "schedule_extensions", static_cast<std::int64_t>(r.solve.schedule_extensions));
     f.set_attribute("/timings", "backend", r.solve.backend);
     for (const auto& [name, v] : r.solve.backend_counters) f.set_attribute("/timings", "backend_" + name, v);
     if (c.budget) write_budget_group(f, *c.budget);
