@@ -27,6 +27,14 @@ struct Iterate {
     Vector u, phi, mu;
 };
 
+// How one NewtonLoop::run may end besides convergence.
+struct AttemptLimits {
+    int max_iterations;
+    bool stop_on_cycle = false;  // Stage II: stop when the active set repeats (a retry follows)
+    int max_damped_steps = std::numeric_limits<int>::max();  // the adaptive schedule's cap
+    bool intermediate = false;  // a smaller γ of the schedule follows: the inexact test applies
+};
+
 // Residuals and prox data of an iterate for one stage (γ > 0: Stage I, γ = 0: Stage II).
 struct Evaluation {
     Vector r_state, r_adjoint, r_control, slope, prox_value;
@@ -98,10 +106,10 @@ public:
         return s;
     }
 
-    // Runs one stage to convergence; returns true if it converged.
-    // `intermediate`: γ is followed by a smaller γ of the schedule (SolverOptions::intermediate_tolerance).
-    bool run(Iterate& x, double gamma, int max_iterations, bool stop_on_cycle = false,
-             int max_damped_steps = std::numeric_limits<int>::max(), bool intermediate = false) {
+    // Runs one stage to convergence (or to a limit); returns true if it converged. Whether it
+    // stopped on the inexact test is the last history record's left_early.
+    bool run(Iterate& x, double gamma, const AttemptLimits& limits) {
+        const auto [max_iterations, stop_on_cycle, max_damped_steps, intermediate] = limits;
         const int stage = gamma > 0 ? 1 : 2;
         if (stage == 1) {
             apply_regularized_control(x, gamma);
@@ -143,8 +151,7 @@ public:
             const bool solved =
                 res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
             const bool converged = solved || close_enough;
-            stopped_early_ = converged && !solved;
-            rec.left_early = stopped_early_;
+            rec.left_early = converged && !solved;
             previous_ = active;
             // Stage II's step depends on the active set only, so meeting an earlier set again
             // (not the last one: that is convergence) means it will cycle for ever. Only an
@@ -168,9 +175,6 @@ public:
             push(rec);
         }
     }
-
-    // Whether the last run() stopped on the inexact-continuation test rather than at the solution.
-    bool stopped_early() const { return stopped_early_; }
 
 private:
     // The state residual that moving the iterate to γ/10 creates (the warm start of
@@ -269,7 +273,6 @@ private:
     Clock::time_point t0_;
     Vector target_, g_, W_pinv_;
     double scale_ = 1.0;
-    bool stopped_early_ = false;
 };
 
 }  // namespace
@@ -292,8 +295,7 @@ public:
             if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
             const bool intermediate = gamma != options_.gammas.back();
             if (last_gamma_ == 0.0 || gamma >= last_gamma_ || options_.gamma_attempt_iterations <= 0) {
-                converged = continue_to(gamma, options_.max_iterations, false, std::numeric_limits<int>::max(),
-                                        intermediate) &&
+                converged = continue_to(gamma, {.max_iterations = options_.max_iterations, .intermediate = intermediate}) &&
                             converged;
                 last_gamma_ = gamma;
                 continue;
@@ -312,18 +314,19 @@ public:
                 const bool can_refine = step / 2 >= options_.min_gamma_step;
                 const Iterate saved = x_;
                 const double saved_previous = previous_gamma_;
-                const bool saved_inexact = last_stopped_early_;
+                const bool saved_inexact = last_attempt_left_early();
                 const int solves_before = result_.linear_solves;
                 const int damped_cap = can_refine ? options_.gamma_attempt_iterations : std::numeric_limits<int>::max();
-                const bool ok =
-                    continue_to(next, options_.max_iterations, false, damped_cap, intermediate || next > gamma);
+                const bool ok = continue_to(next, {.max_iterations = options_.max_iterations,
+                                                   .max_damped_steps = damped_cap,
+                                                   .intermediate = intermediate || next > gamma});
                 if (!ok && can_refine) {
                     x_ = saved;
                     previous_gamma_ = saved_previous;
                     // The crawl may come from the inexact start: finish the last γ exactly first.
                     // (Measured: solving every later γ exactly as well gave back most of the
                     // savings — bunny00 99 → 113 solves — and helped nowhere.)
-                    if (saved_inexact) continue_to(last_gamma_, options_.max_iterations);
+                    if (saved_inexact) continue_to(last_gamma_, {.max_iterations = options_.max_iterations});
                     step /= 2;
                     ++result_.rejected_gammas;
                     continue;
@@ -348,19 +351,18 @@ public:
             const Iterate stage1_end = x_;
             const double stage1_gamma = previous_gamma_;
             const int cap = extensions > 0 ? options_.stage2_attempt_iterations : options_.max_iterations;
-            if (continue_to(0.0, cap, extensions > 0)) return true;
+            if (continue_to(0.0, {.max_iterations = cap, .stop_on_cycle = extensions > 0})) return true;
             if (extensions == 0) return false;
             x_ = stage1_end;
             previous_gamma_ = stage1_gamma;
             last_gamma_ /= 10.0;
             ++result_.schedule_extensions;
-            continue_to(last_gamma_, options_.max_iterations);  // the next Stage II attempt judges it
+            continue_to(last_gamma_, {.max_iterations = options_.max_iterations});  // the next Stage II attempt judges it
         }
     }
 
 private:
-    bool continue_to(double gamma, int max_iterations, bool stop_on_cycle = false,
-                     int max_damped_steps = std::numeric_limits<int>::max(), bool intermediate = false) {
+    bool continue_to(double gamma, const AttemptLimits& limits) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would
         // multiply it by γ_old/γ.) Then restore u on the adjoint equation, which moves the
@@ -373,10 +375,15 @@ private:
         }
         x_.u = problem_.state_from_adjoint(x_.phi, x_.u);
         previous_gamma_ = gamma;
-        const bool ok = loop_.run(x_, gamma, max_iterations, stop_on_cycle, max_damped_steps, intermediate);
-        last_stopped_early_ = loop_.stopped_early();
-        result_.inexact_gammas += last_stopped_early_;
+        const bool ok = loop_.run(x_, gamma, limits);
+        result_.inexact_gammas += last_attempt_left_early();
         return ok;
+    }
+
+    // Whether the last continue_to stopped on the inexact-continuation test (every run ends
+    // with a history record).
+    bool last_attempt_left_early() const {
+        return !result_.history.empty() && result_.history.back().left_early;
     }
 
     const ControlProblem& problem_;
@@ -386,7 +393,6 @@ private:
     SolveResult& result_;
     double previous_gamma_ = 0.0;  // the warm start (or zero) solves the exact conditions
     double last_gamma_ = 0.0;      // the last γ the schedule solved
-    bool last_stopped_early_ = false;  // the last continue_to stopped on the inexact test
 };
 
 }  // namespace
