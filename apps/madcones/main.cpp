@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
     cli.add_option("--budget-reweight-rounds", o.budget_reweight_rounds, "budget: number of reweighted convex solves")
         ->check(CLI::Range(0, 20))
         ->capture_default_str();
+    cli.add_option("--budget-exchange-passes", o.budget_exchange_passes,
+                   "budget: passes of exchange moves (each cone moved to where it lowers the energy most) in the exact greedy; 0: cones keep the candidates' positions")
+        ->check(CLI::Range(0, 20))
+        ->capture_default_str();
     cli.add_flag("--budget-weakest", o.budget_weakest, "budget: greedy removes the smallest |angle| (not the exact cheapest removal)");
     auto* cones_opt = cli.add_option("--cones", max_cones, "budget: the lowest RMS log scale factor with at most N final cones")
         ->check(CLI::Range(0, 1000000))

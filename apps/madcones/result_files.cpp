@@ -37,6 +37,7 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"budget_max_cones", I(o.max_cones.value_or(-1))},
         {"budget_reweight_rounds", I(o.budget_no_reweight ? 0 : o.budget_reweight_rounds)},
         {"budget_reweight_epsilon", o.budget_reweight_epsilon},
+        {"budget_exchange_passes", I(o.budget_exchange_passes)},
         {"feature_size_weights", I(o.feature_size_weights)},
         {"feature_size_epsilon", o.feature_size_epsilon},
         {"cone_weight_file", o.cone_weight_file},

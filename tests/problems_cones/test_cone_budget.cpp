@@ -3,6 +3,7 @@
 // and the dense removal model against the engine it stands in for.
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <set>
 #include <tuple>
 
 #include "cgal_mesh.hpp"
@@ -117,6 +118,53 @@ TEST_CASE("removal model predicts the engine's re-optimised energy after removin
         CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
         CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(predicted).epsilon(1e-8));
     }
+}
+
+TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisation on the new support", "[cones][budget]") {
+    auto backend = control::make_backend("lowrank");
+    int moved_somewhere = 0;
+    for (const auto& [name, variant, lambda] : {std::tuple{"cow.off", "closed", 0.02}, std::tuple{"mushroom.off", "dirichlet", 0.002},
+                                                std::tuple{"mushroom.off", "neumann", 0.002}}) {
+        INFO(name << " " << variant);
+        auto m = test::load_cgal(name);
+        problems::ConeSettings s;
+        s.lambda = lambda;
+        auto p = problems::make_cone_problem(variant, *m->geometry, s);
+        const auto r = problems::solve_cones(*p, *backend);
+        REQUIRE(r.reoptimized);
+        // From the final cones less the cheapest (the rest are then no longer where they should
+        // be), and from the raw support thinned to half by removals (its downdated inverse is
+        // the inaccurate case: nearly dependent columns of neighbouring sites).
+        for (const bool raw : {false, true}) {
+            INFO((raw ? "raw support" : "final cones"));
+            std::vector<int> support;
+            for (const auto& c : (raw ? r.raw.cones : r.reoptimized->cones)) support.push_back(c.vertex);
+            problems::RemovalModel model(*p, support);
+            const int keep = raw ? static_cast<int>(support.size()) / 2 : static_cast<int>(support.size()) - 1;
+            while (model.cones() > keep) model.remove(model.cheapest());
+            const int count = model.cones();
+            double energy = model.energy();
+            for (int pass = 0; pass < 3; ++pass) {
+                const int moved = model.exchange_pass();
+                moved_somewhere += moved;
+                CHECK(model.cones() == count);
+                if (moved > 0) {
+                    CHECK(model.energy() < energy);  // a move is kept only if it lowers the energy
+                } else {
+                    CHECK(model.energy() == Approx(energy).epsilon(1e-12));
+                }
+                energy = model.energy();
+            }
+            // The bordering formulas against the engine: the same energy on the moved support.
+            const auto vertices = model.cone_vertices();
+            CHECK(std::set<int>(vertices.begin(), vertices.end()).size() == vertices.size());
+            const auto re = problems::reoptimize_on_support(*p, *backend, vertices, r.reoptimized_state, control::SolverOptions{});
+            CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
+            CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(model.rms_u()).epsilon(1e-8));
+            CHECK(model.rms_u_after(model.cheapest()) > model.rms_u());
+        }
+    }
+    CHECK(moved_somewhere > 0);
 }
 
 TEST_CASE("max-rms-u budget semantics: bound met, and no single cone can be removed without breaking it", "[cones][budget]") {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -294,7 +295,7 @@ private:
                 std::vector<int> v;
                 for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
                 if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
-                                          out_.greedy, cb_.on_greedy, false))
+                                          o_.exchange_passes, out_.greedy, cb_.on_greedy, false))
                     return Outcome{std::move(*g), i, false};
             }
             return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
@@ -326,7 +327,8 @@ private:
             if (!s0.accepted) return std::nullopt;
             const control::InitialGuess state{re.solve.u, re.solve.phi, re.solve.mu};
             if (o_.exact_removal && RemovalModel::applicable(*st.problem))
-                if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target, out_.greedy,
+                if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target,
+                                          o_.exchange_passes, out_.greedy,
                                           cb_.on_greedy, true))
                     return Outcome{std::move(*g), i, true};
             GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
@@ -535,7 +537,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target,
-                                          std::vector<GreedyStep>& steps,
+                                          int exchange_passes, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw) {
     auto t0 = Clock::now();
     auto record = [&](GreedyStep st) {
@@ -553,35 +555,79 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
         auto engine = [&](const std::vector<int>& support, const fem::Vector& mu) {
             return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver);
         };
-        while (m.cones() > target && !(needs_a_cone && m.cones() == 1)) {
-            const int i = m.cheapest();
-            if (i < 0) break;
-            const auto vertices = m.cone_vertices();
-            GreedyStep st;
-            st.removed_vertex = vertices[i];
-            st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[i])];
-            st.cones = m.cones() - 1;
-            st.rms_u = m.rms_u_after(i, /*exact=*/false);
-            st.accepted = keep(st.cones, st.rms_u);
-            st.note = "model";
-            if (!st.accepted) {
-                // The model says stop: the engine decides (and supplies the reported numbers).
-                std::vector<int> support = vertices;
-                support.erase(support.begin() + i);
-                fem::Vector mu = m.engine_mu();
-                mu[problem.site_of_vertex(vertices[i])] = 0;
-                const Reoptimized re = engine(support, mu);
-                st.rms_u = rms_log_scale(problem, re.configuration.fields);
-                st.energy = re.configuration.energy;
-                st.total_angle = re.configuration.total_angle;
+        // Removals until the rule stops them, then exchange moves at that count; if the moves
+        // lowered the energy, the cheapest removal may hold again (so the answer keeps the
+        // rule that every single removal breaks the bound). Each round removes a cone or
+        // lowers the energy at a fixed count, so this ends; the cap only bounds the time.
+        for (int round = 0; round < 8; ++round) {
+            while (m.cones() > target && !(needs_a_cone && m.cones() == 1)) {
+                const int i = m.cheapest();
+                if (i < 0) break;
+                const auto vertices = m.cone_vertices();
+                GreedyStep st;
+                st.removed_vertex = vertices[i];
+                st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[i])];
+                st.cones = m.cones() - 1;
+                st.rms_u = m.rms_u_after(i, /*exact=*/false);
                 st.accepted = keep(st.cones, st.rms_u);
-                st.note = "engine check";
-                record(st);
-                if (!st.accepted) break;
-            } else {
-                record(st);
+                st.note = "model";
+                if (!st.accepted && exchange_passes > 0) {
+                    // The removal breaks the rule where the cones are; moving the others may repair it.
+                    RemovalModel moved = m;
+                    moved.remove(i);
+                    int passes = 0, moves = 0;
+                    while (passes < exchange_passes && !keep(moved.cones(), moved.rms_u())) {
+                        const int k = moved.exchange_pass();
+                        ++passes;
+                        moves += k;
+                        if (k == 0) break;
+                    }
+                    if (moves > 0 && keep(moved.cones(), moved.rms_u())) {
+                        st.rms_u = moved.rms_u();
+                        st.accepted = true;
+                        st.note = "model, after " + std::to_string(moves) + " exchange moves";
+                        record(st);
+                        m = std::move(moved);
+                        continue;
+                    }
+                }
+                if (!st.accepted) {
+                    // The model says stop: the engine decides (and supplies the reported numbers).
+                    std::vector<int> support = vertices;
+                    support.erase(support.begin() + i);
+                    fem::Vector mu = m.engine_mu();
+                    mu[problem.site_of_vertex(vertices[i])] = 0;
+                    const Reoptimized re = engine(support, mu);
+                    st.rms_u = rms_log_scale(problem, re.configuration.fields);
+                    st.energy = re.configuration.energy;
+                    st.total_angle = re.configuration.total_angle;
+                    st.accepted = keep(st.cones, st.rms_u);
+                    st.note = "engine check";
+                    record(st);
+                    if (!st.accepted) break;
+                } else {
+                    record(st);
+                }
+                m.remove(i);
             }
-            m.remove(i);
+            if (exchange_passes <= 0) break;
+            const double before = m.rms_u();
+            int moves = 0;
+            for (int pass = 0; pass < exchange_passes; ++pass) {
+                const int k = m.exchange_pass();
+                moves += k;
+                if (k == 0) break;
+            }
+            if (moves == 0) break;
+            GreedyStep st;
+            st.removed = 0;
+            st.cones = m.cones();
+            st.rms_u = m.rms_u();
+            st.accepted = keep(st.cones, st.rms_u);
+            char note[96];
+            std::snprintf(note, sizeof note, "%d exchange moves at the same count (RMS u %.4f before)", moves, before);
+            st.note = note;
+            record(st);
         }
         Reoptimized fin = engine(m.cone_vertices(), m.engine_mu());
         GreedyOutcome out{std::move(fin.configuration), control::InitialGuess{fin.solve.u, fin.solve.phi, fin.solve.mu}, 0};

@@ -60,6 +60,10 @@ struct BudgetOptions {
     // Greedy picks the removal that raises the energy least, exactly, in a dense model
     // (removal_model.hpp) where it applies; false (or not applicable): the smallest |angle|.
     bool exact_removal = true;
+    // With the exact model: passes of exchange moves (RemovalModel::exchange_pass: each cone in
+    // turn moved to the site where it lowers the energy most) when a removal breaks the rule
+    // (keep the removal if the moves repair it) and at the greedy's end; 0: positions stay.
+    int exchange_passes = 3;
     // The raw-support greedy start is the largest-λ candidate that is "rich": max_cones at
     // least rich_factor·N raw cones, max_rms_u a raw optimum with RMS u ≤ rich_rms_factor·R.
     // Richer supports give the greedy more sites to choose from (doc/cone-budgets.md).
@@ -151,12 +155,14 @@ struct GreedyOutcome {
 };
 // The same with the exact cheapest removal of removal_model.hpp, checked by the engine where
 // the model says stop and once at the end; nullopt if the model cannot be built or the
-// engine's final configuration breaks `keep`.
+// engine's final configuration breaks `keep`. With exchange_passes > 0 a removal that breaks
+// `keep` is kept if up to that many passes of exchange moves repair it, and the result is
+// polished by such passes at its final count.
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target,
-                                          std::vector<GreedyStep>& steps,
+                                          int exchange_passes, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw);
 
 GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBackend& backend,

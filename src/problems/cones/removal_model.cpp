@@ -1,6 +1,6 @@
 #include "problems/cones/removal_model.hpp"
 
-#include <Eigen/SparseCholesky>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -34,7 +34,7 @@ bool RemovalModel::applicable(const ConeProblem& p) {
     return true;
 }
 
-RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_vertices) : problem_(p) {
+RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_vertices) : problem_(&p) {
     if (!applicable(p)) throw std::logic_error("RemovalModel: problem not applicable");
     const auto& cp = p.control_problem();
     const auto* r = bounded_l1(p);
@@ -57,68 +57,86 @@ RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_ve
             if (!in_f[i]) ground = i;
         if (ground < 0) throw std::invalid_argument("RemovalModel: every index is a free site");
     }
-    std::vector<int> keep;
-    std::vector<int> pos(n, -1);
+    int kept = 0;
+    pos_.assign(n, -1);
     for (int i = 0; i < n; ++i)
-        if (i != ground) pos[i] = static_cast<int>(keep.size()), keep.push_back(i);
+        if (i != ground) pos_[i] = kept++;
     std::vector<Eigen::Triplet<double>> t;
     for (int c = 0; c < cp.A.outerSize(); ++c)
         for (control::SparseMatrix::InnerIterator it(cp.A, c); it; ++it)
-            if (pos[it.row()] >= 0 && pos[it.col()] >= 0) t.emplace_back(pos[it.row()], pos[it.col()], it.value());
-    control::SparseMatrix Ag(static_cast<int>(keep.size()), static_cast<int>(keep.size()));
+            if (pos_[it.row()] >= 0 && pos_[it.col()] >= 0) t.emplace_back(pos_[it.row()], pos_[it.col()], it.value());
+    control::SparseMatrix Ag(kept, kept);
     Ag.setFromTriplets(t.begin(), t.end());
-    Eigen::SimplicialLDLT<control::SparseMatrix> ldlt(Ag);
-    if (ldlt.info() != Eigen::Success) throw std::runtime_error("RemovalModel: factorisation failed");
+    auto factor = std::make_shared<Factor>(Ag);
+    if (factor->info() != Eigen::Success) throw std::runtime_error("RemovalModel: factorisation failed");
+    factor_ = factor;
 
-    const int ng = static_cast<int>(keep.size());
-    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(ng, m + 1);
-    for (int j = 0; j < m; ++j) rhs(pos[site_[j]], j) = 1.0;
+    Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(kept, m + 1);
+    for (int j = 0; j < m; ++j) rhs(pos_[site_[j]], j) = 1.0;
     for (int i = 0; i < n; ++i)
-        if (pos[i] >= 0) rhs(pos[i], m) = cp.f[i];
-    const Eigen::MatrixXd sol = ldlt.solve(rhs);
+        if (pos_[i] >= 0) rhs(pos_[i], m) = cp.f[i];
+    const Eigen::MatrixXd sol = factor_->solve(rhs);
     Z_ = Eigen::MatrixXd::Zero(n, m);
     uf_ = fem::Vector::Zero(n);
     for (int i = 0; i < n; ++i)
-        if (pos[i] >= 0) {
-            Z_.row(i) = sol.row(pos[i]).head(m);
-            uf_[i] = sol(pos[i], m);
+        if (pos_[i] >= 0) {
+            Z_.row(i) = sol.row(pos_[i]).head(m);
+            uf_[i] = sol(pos_[i], m);
         }
 
-    // W̃ x = W x − (Wz)(zᵀWx)/(zᵀWz): the energy at the optimal constant along the kernel.
-    auto wt = [&](const Eigen::MatrixXd& X) {
-        Eigen::MatrixXd Y = cp.W.asDiagonal() * X;
-        if (cp.kernel) {
-            const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
-            Y -= wz * (wz.transpose() * X) / wz.dot(*cp.kernel);
-        }
-        return Y;
-    };
-    const Eigen::MatrixXd WZ = wt(Z_);
-    const Eigen::MatrixXd H = Z_.transpose() * WZ;
-    const fem::Vector c = WZ.transpose() * uf_;  // energy ½|uf − Zμ|²: gradient −c + Hμ
-    const int extra = cp.kernel ? 1 : 0;
-    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m + extra, m + extra);
-    K.topLeftCorner(m, m) = H;
-    fem::Vector b(m + extra);
-    b.head(m) = c;
-    if (cp.kernel) {
-        for (int j = 0; j < m; ++j) K(m, j) = K(j, m) = (*cp.kernel)[site_[j]];
-        b[m] = cp.kernel->dot(cp.f);
-    }
-    const Eigen::MatrixXd Kinv = K.partialPivLu().inverse();
-    P_ = Kinv.topLeftCorner(m, m);
-    mu_ = (Kinv * b).head(m);
+    offset_ = cp.kernel ? 1 : 0;
     alive_.assign(m, 1);
-    energy_ = energy();
+    refit();
     const fem::Vector& mass = p.geometry().lumped_mass();
     area_ = mass.sum();
     const auto& w = p.settings().distortion_weight;
     unit_weights_ = (w.size() == 0 || (w.array() == 1.0).all()) && p.settings().no_distortion.empty();
 }
 
+void RemovalModel::refit() {
+    const auto& cp = problem_->control_problem();
+    const int n = cp.size();
+    const int m = static_cast<int>(site_.size());
+    Eigen::MatrixXd WZ(n, m);
+    for (int j = 0; j < m; ++j) WZ.col(j) = weighted(Z_.col(j));
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m + offset_, m + offset_);
+    K.bottomRightCorner(m, m) = Z_.transpose() * WZ;
+    fem::Vector b(m + offset_);
+    b.tail(m) = WZ.transpose() * uf_;  // energy ½|uf − Zμ|²_W̃: gradient −b + Hμ
+    if (cp.kernel) {
+        for (int j = 0; j < m; ++j) K(0, row(j)) = K(row(j), 0) = (*cp.kernel)[site_[j]];
+        b[0] = cp.kernel->dot(cp.f);
+    }
+    kkt_inv_ = K.partialPivLu().inverse();
+    x_ = kkt_inv_ * b;
+    energy_ = energy();
+}
+
+fem::Vector RemovalModel::grounded_solve(const fem::Vector& rhs) const {
+    fem::Vector r(factor_->rows());
+    for (size_t i = 0; i < pos_.size(); ++i)
+        if (pos_[i] >= 0) r[pos_[i]] = rhs[i];
+    const fem::Vector s = factor_->solve(r);
+    fem::Vector out = fem::Vector::Zero(static_cast<int>(pos_.size()));
+    for (size_t i = 0; i < pos_.size(); ++i)
+        if (pos_[i] >= 0) out[i] = s[pos_[i]];
+    return out;
+}
+
+// W̃ x = W x − (Wz)(zᵀWx)/(zᵀWz): the energy at the optimal constant along the kernel.
+fem::Vector RemovalModel::weighted(const fem::Vector& u) const {
+    const auto& cp = problem_->control_problem();
+    fem::Vector y = cp.W.cwiseProduct(u);
+    if (cp.kernel) {
+        const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
+        y -= wz * (wz.dot(u) / wz.dot(*cp.kernel));
+    }
+    return y;
+}
+
 std::vector<int> RemovalModel::cone_vertices() const {
     std::vector<int> v;
-    for (int s : cone_slot_) v.push_back(problem_.site_vertex(site_[s]));
+    for (int s : cone_slot_) v.push_back(problem_->site_vertex(site_[s]));
     return v;
 }
 
@@ -126,9 +144,9 @@ int RemovalModel::cheapest() const {
     int best = -1;
     double d = std::numeric_limits<double>::infinity();
     for (size_t i = 0; i < cone_slot_.size(); ++i) {
-        const int s = cone_slot_[i];
-        const double pii = P_(s, s);
-        const double di = pii > 0 ? mu_[s] * mu_[s] / (2 * pii) : std::numeric_limits<double>::infinity();
+        const int k = row(cone_slot_[i]);
+        const double pii = kkt_inv_(k, k);
+        const double di = pii > 0 ? x_[k] * x_[k] / (2 * pii) : std::numeric_limits<double>::infinity();
         if (di < d) d = di, best = static_cast<int>(i);
     }
     return best;
@@ -136,33 +154,148 @@ int RemovalModel::cheapest() const {
 
 void RemovalModel::remove(int index) {
     const int s = cone_slot_.at(index);
-    const double pss = P_(s, s);
+    const int k = row(s);
+    const double pss = kkt_inv_(k, k);
     if (!(pss > 0)) throw std::runtime_error("RemovalModel: cone cannot be removed (Gauss–Bonnet)");
-    const fem::Vector col = P_.col(s);
-    energy_ += mu_[s] * mu_[s] / (2 * pss);
-    mu_ -= col * (mu_[s] / pss);
-    P_ -= col * col.transpose() / pss;
-    mu_[s] = 0;
-    P_.row(s).setZero();
-    P_.col(s).setZero();
+    const fem::Vector col = kkt_inv_.col(k);
+    energy_ += x_[k] * x_[k] / (2 * pss);
+    x_ -= col * (x_[k] / pss);
+    kkt_inv_ -= col * col.transpose() / pss;
+    x_[k] = 0;
+    kkt_inv_.row(k).setZero();
+    kkt_inv_.col(k).setZero();
     alive_[s] = 0;
     cone_slot_.erase(cone_slot_.begin() + index);
 }
 
 double RemovalModel::rms_u_after(int index, bool exact) const {
-    const int s = cone_slot_.at(index);
-    const double pss = P_(s, s);
+    const int k = row(cone_slot_.at(index));
+    const double pss = kkt_inv_(k, k);
     if (!(pss > 0)) return std::numeric_limits<double>::infinity();
-    if (!exact && unit_weights_) return std::sqrt(std::max(0.0, 2 * (energy_ + mu_[s] * mu_[s] / (2 * pss)) / area_));
-    fem::Vector mu = mu_ - P_.col(s) * (mu_[s] / pss);
-    mu[s] = 0;
+    if (!exact && unit_weights_) return std::sqrt(std::max(0.0, 2 * (energy_ + x_[k] * x_[k] / (2 * pss)) / area_));
+    fem::Vector x = x_ - kkt_inv_.col(k) * (x_[k] / pss);
+    x[k] = 0;
+    const fem::Vector mu = x.tail(site_.size());
     const fem::Vector u = state(mu);
-    return rms_log_scale(problem_, problem_.fields(u, fem::Vector::Zero(u.size()), engine_mu(mu)));
+    return rms_log_scale(*problem_, problem_->fields(u, fem::Vector::Zero(u.size()), engine_mu(mu)));
+}
+
+int RemovalModel::exchange_pass(int screened) {
+    // A fresh inverse of the live support: the downdates from a large raw support (nearly
+    // dependent Green's functions of neighbouring sites) leave too little accuracy for the
+    // bordering (measured: hand_lowres, 298 → 32 cones, moves that raised the true energy).
+    drop_removed();
+    refit();
+    int moved = 0;
+    for (int i = 0; i < cones(); ++i) moved += exchange(i, screened);
+    return moved;
+}
+
+// Cone `index` is removed (a rank-one downdate, as in remove()) and a cone is added at the
+// best site j (a bordering): with c = (k_j, Zᵀ W̃ z_j), z_j = G e_j, v = K⁻¹c and
+// s = z_jᵀW̃z_j − cᵀv, the new angle is g_j / s and the energy falls by g_j²/(2s), where
+// g_j = z_jᵀW̃u − k_j ν is the adjoint (G W̃ u)_j less the balance's multiplier — one solve
+// gives it for every site, and only the `screened` largest |g_j| pay for their z_j.
+bool RemovalModel::exchange(int index, int screened) {
+    const auto& cp = problem_->control_problem();
+    const int s = cone_slot_.at(index);
+    const int k = row(s);
+    const double pss = kkt_inv_(k, k);
+    if (!(pss > 0)) return false;  // the cone Gauss–Bonnet requires
+    Eigen::MatrixXd inv = kkt_inv_;
+    fem::Vector x = x_;
+    const fem::Vector col = inv.col(k);
+    double energy = energy_ + x[k] * x[k] / (2 * pss);
+    x -= col * (x[k] / pss);
+    inv -= col * col.transpose() / pss;
+    x[k] = 0;
+    inv.row(k).setZero();
+    inv.col(k).setZero();
+
+    const fem::Vector mu = x.tail(site_.size());
+    const fem::Vector u = uf_ - Z_ * mu;  // W̃ ignores the constant
+    fem::Vector gain = grounded_solve(weighted(u));
+    if (cp.kernel) gain -= *cp.kernel * x[0];
+    // Candidate sites: cone sites outside the live support, not the ground index.
+    std::vector<char> taken(gain.size(), 0);
+    for (int c : cone_slot_)
+        if (c != s) taken[site_[c]] = 1;
+    std::vector<int> order;
+    for (int j = 0; j < problem_->num_sites(); ++j)
+        if (problem_->site_kind(j) == SiteKind::cone && !taken[j] && pos_[j] >= 0) order.push_back(j);
+    const int t = std::min<int>(screened, static_cast<int>(order.size()));
+    std::partial_sort(order.begin(), order.begin() + t, order.end(),
+                      [&](int a, int b) { return std::abs(gain[a]) > std::abs(gain[b]); });
+
+    double best_drop = 0, best_s = 0;
+    int best = -1;
+    fem::Vector best_z, best_v;
+    for (int c = 0; c < t; ++c) {
+        const int j = order[c];
+        fem::Vector e = fem::Vector::Zero(gain.size());
+        e[j] = 1;
+        const fem::Vector z = grounded_solve(e);
+        const fem::Vector wz = weighted(z);
+        fem::Vector cj(x.size());
+        if (cp.kernel) cj[0] = (*cp.kernel)[j];
+        cj.tail(site_.size()) = Z_.transpose() * wz;
+        const fem::Vector v = inv * cj;
+        const double sj = z.dot(wz) - cj.dot(v);
+        if (!(sj > 1e-12 * z.dot(wz))) continue;
+        const double drop = gain[j] * gain[j] / (2 * sj);
+        if (drop > best_drop) best_drop = drop, best = j, best_s = sj, best_z = z, best_v = v;
+    }
+    if (best < 0 || !(energy - best_drop < energy_ * (1 - 1e-10))) return false;
+
+    // Accept if the true energy of the moved configuration falls (the bordering's prediction is
+    // only as accurate as the inverse); then border the inverse and forget the old variable.
+    const int m = static_cast<int>(site_.size());
+    const double angle = gain[best] / best_s;
+    x -= best_v * angle;
+    fem::Vector u_new = uf_ - Z_ * x.tail(m) - best_z * angle;
+    if (cp.kernel) {
+        const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
+        u_new -= *cp.kernel * (wz.dot(u_new) / wz.dot(*cp.kernel));
+    }
+    const double true_energy = 0.5 * u_new.dot(cp.W.cwiseProduct(u_new));
+    if (!(true_energy < energy_ * (1 - 1e-10))) return false;
+    Eigen::MatrixXd grown(inv.rows() + 1, inv.cols() + 1);
+    grown.topLeftCorner(inv.rows(), inv.cols()) = inv + best_v * best_v.transpose() / best_s;
+    grown.topRightCorner(inv.rows(), 1) = -best_v / best_s;
+    grown.bottomLeftCorner(1, inv.cols()) = -best_v.transpose() / best_s;
+    grown(inv.rows(), inv.cols()) = 1 / best_s;
+    kkt_inv_ = std::move(grown);
+    x_.resize(x.size() + 1);
+    x_ << x, angle;
+    Z_.conservativeResize(Eigen::NoChange, m + 1);
+    Z_.col(m) = best_z;
+    site_.push_back(best);
+    alive_[s] = 0;
+    alive_.push_back(1);
+    cone_slot_[index] = m;
+    energy_ = true_energy;
+    return true;
+}
+
+void RemovalModel::drop_removed() {
+    std::vector<int> keep, slot_of(site_.size(), -1), rows;
+    for (int r = 0; r < offset_; ++r) rows.push_back(r);
+    for (size_t j = 0; j < site_.size(); ++j)
+        if (alive_[j]) slot_of[j] = static_cast<int>(keep.size()), keep.push_back(static_cast<int>(j)), rows.push_back(row(j));
+    if (keep.size() == site_.size()) return;
+    Z_ = Eigen::MatrixXd(Z_(Eigen::all, keep));
+    kkt_inv_ = Eigen::MatrixXd(kkt_inv_(rows, rows));
+    x_ = fem::Vector(x_(rows));
+    std::vector<int> sites;
+    for (int j : keep) sites.push_back(site_[j]);
+    site_ = std::move(sites);
+    alive_.assign(site_.size(), 1);
+    for (int& c : cone_slot_) c = slot_of[c];
 }
 
 fem::Vector RemovalModel::state(const fem::Vector& mu) const {
     fem::Vector u = uf_ - Z_ * mu;
-    const auto& cp = problem_.control_problem();
+    const auto& cp = problem_->control_problem();
     if (cp.kernel) {  // the optimal constant: zᵀWu = 0
         const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
         u -= *cp.kernel * (wz.dot(u) / wz.dot(*cp.kernel));
@@ -172,22 +305,22 @@ fem::Vector RemovalModel::state(const fem::Vector& mu) const {
 
 double RemovalModel::energy() const {
     const fem::Vector u = state();
-    return 0.5 * u.dot(problem_.control_problem().W.cwiseProduct(u));
+    return 0.5 * u.dot(problem_->control_problem().W.cwiseProduct(u));
 }
 
 fem::Vector RemovalModel::engine_u() const { return state(); }
 
-fem::Vector RemovalModel::engine_mu() const { return engine_mu(mu_); }
+fem::Vector RemovalModel::engine_mu() const { return engine_mu(mu()); }
 
 fem::Vector RemovalModel::engine_mu(const fem::Vector& m) const {
-    fem::Vector mu = fem::Vector::Zero(problem_.control_problem().size());
+    fem::Vector mu = fem::Vector::Zero(problem_->control_problem().size());
     for (size_t j = 0; j < site_.size(); ++j) mu[site_[j]] = m[j];
     return mu;
 }
 
 double RemovalModel::rms_u() const {
     const fem::Vector u = state();
-    return rms_log_scale(problem_, problem_.fields(u, fem::Vector::Zero(u.size()), engine_mu()));
+    return rms_log_scale(*problem_, problem_->fields(u, fem::Vector::Zero(u.size()), engine_mu()));
 }
 
 }  // namespace madcones::problems

@@ -13,7 +13,17 @@
 // Applies when every free site is unbounded and unpriced after restriction: cone sites without
 // angle bounds, and boundary-data sites that are free (neumann, optimal-dirichlet) or pinned;
 // not to polygonal/convex boundaries, angle bounds or masked distortion (applicable() says).
+//
+// Exchange moves (exchange_pass): the inverse removal — adding a cone at a new site j — is a
+// bordering of the same KKT matrix, and its first-order gain for every site at once is one
+// solve with A's factor (the adjoint of the current optimum), so a cone can be moved to the site
+// where it lowers the energy most, exactly, at the cost of a few solves. This is the discrete
+// counterpart of MovingCones' continuous cone motion: positions are no longer limited to the
+// support the model started from.
+#include <memory>
 #include <vector>
+
+#include <Eigen/SparseCholesky>
 
 #include "problems/cones/cone_problem.hpp"
 
@@ -32,6 +42,10 @@ public:
     // rms_u() if cone `index` were removed. With unit distortion weights RMS u = √(2·energy)
     // and the energy rise is known in O(1); `exact` (or other weights) evaluates the state, O(n|F|).
     double rms_u_after(int index, bool exact = true) const;
+    // Moves each cone in turn to the site where (after its removal) a cone lowers the energy
+    // most — among the `screened` sites of largest first-order gain, evaluated exactly — if
+    // that lowers the energy. Returns the number of cones moved.
+    int exchange_pass(int screened = 4);
     double energy() const;  // ½uᵀW̃u at the current optimum
     double rms_u() const;   // rms_log_scale of the current optimum
     // Engine vectors of the current optimum (a start for the engine's re-optimisation).
@@ -39,17 +53,30 @@ public:
     fem::Vector engine_mu() const;
 
 private:
-    fem::Vector state() const { return state(mu_); }
+    using Factor = Eigen::SimplicialLDLT<control::SparseMatrix>;
+    fem::Vector state() const { return state(mu()); }
     fem::Vector state(const fem::Vector& mu) const;
     fem::Vector engine_mu(const fem::Vector& mu) const;
+    fem::Vector mu() const { return x_.tail(site_.size()); }
+    int row(int slot) const { return offset_ + slot; }  // a model variable's row in the KKT system
+    fem::Vector grounded_solve(const fem::Vector& rhs) const;  // G rhs (0 at the ground index)
+    fem::Vector weighted(const fem::Vector& u) const;          // W̃ u
+    bool exchange(int index, int screened);
+    void drop_removed();  // forgets removed variables (their rows are zero)
+    void refit();         // the KKT inverse, solution and energy afresh from Z_ and site_
 
-    const ConeProblem& problem_;
+    const ConeProblem* problem_;
+    std::shared_ptr<const Factor> factor_;  // grounded A (copies of the model share it)
+    std::vector<int> pos_;                  // engine index → row of the grounded A (−1: the ground)
     std::vector<int> site_;       // engine index of each model variable
     std::vector<int> cone_slot_;  // model variables that are cones (removable), in order
     Eigen::MatrixXd Z_;           // n × |F|: G E_F
     fem::Vector uf_;              // G f
-    Eigen::MatrixXd P_;           // μ-block of the inverse KKT matrix
-    fem::Vector mu_;
+    // Inverse of the KKT matrix [0 kᵀ; k H] (the kernel balance's multiplier first, if any,
+    // then one row per model variable) and its solution x = (ν, μ).
+    Eigen::MatrixXd kkt_inv_;
+    fem::Vector x_;
+    int offset_ = 0;  // 1 with the kernel balance
     std::vector<char> alive_;
     double energy_ = 0;         // tracked through removals
     bool unit_weights_ = false;  // W is the lumped mass: RMS u = √(2·energy / area)
