@@ -533,6 +533,11 @@ private:
 
 }  // namespace
 
+namespace {
+// Removals a broken bound may be repaired from by exchange moves (measured: doc/cone-budgets.md).
+constexpr int kRepairedRemovals = 4;
+}  // namespace
+
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
@@ -572,24 +577,32 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                 st.accepted = keep(st.cones, st.rms_u);
                 st.note = "model";
                 if (!st.accepted && exchange_passes > 0) {
-                    // The removal breaks the rule where the cones are; moving the others may repair it.
-                    RemovalModel moved = m;
-                    moved.remove(i);
-                    int passes = 0, moves = 0;
-                    while (passes < exchange_passes && !keep(moved.cones(), moved.rms_u())) {
-                        const int k = moved.exchange_pass();
-                        ++passes;
-                        moves += k;
-                        if (k == 0) break;
+                    // The removal breaks the rule where the cones are; moving the others may
+                    // repair it — tried for the few cheapest removals, cheapest first.
+                    bool repaired = false;
+                    for (int r : m.cheapest_removals(kRepairedRemovals)) {
+                        RemovalModel moved = m;
+                        moved.remove(r);
+                        int passes = 0, moves = 0;
+                        while (passes < exchange_passes && !keep(moved.cones(), moved.rms_u())) {
+                            const int k = moved.exchange_pass();
+                            ++passes;
+                            moves += k;
+                            if (k == 0) break;
+                        }
+                        if (moves > 0 && keep(moved.cones(), moved.rms_u())) {
+                            st.removed_vertex = vertices[r];
+                            st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[r])];
+                            st.rms_u = moved.rms_u();
+                            st.accepted = true;
+                            st.note = "model, after " + std::to_string(moves) + " exchange moves";
+                            record(st);
+                            m = std::move(moved);
+                            repaired = true;
+                            break;
+                        }
                     }
-                    if (moves > 0 && keep(moved.cones(), moved.rms_u())) {
-                        st.rms_u = moved.rms_u();
-                        st.accepted = true;
-                        st.note = "model, after " + std::to_string(moves) + " exchange moves";
-                        record(st);
-                        m = std::move(moved);
-                        continue;
-                    }
+                    if (repaired) continue;
                 }
                 if (!st.accepted) {
                     // The model says stop: the engine decides (and supplies the reported numbers).

@@ -141,15 +141,24 @@ std::vector<int> RemovalModel::cone_vertices() const {
 }
 
 int RemovalModel::cheapest() const {
-    int best = -1;
-    double d = std::numeric_limits<double>::infinity();
+    const std::vector<int> c = cheapest_removals(1);
+    return c.empty() ? -1 : c[0];
+}
+
+std::vector<int> RemovalModel::cheapest_removals(int count) const {
+    std::vector<double> rise(cone_slot_.size());
+    std::vector<int> order;
     for (size_t i = 0; i < cone_slot_.size(); ++i) {
         const int k = row(cone_slot_[i]);
         const double pii = kkt_inv_(k, k);
-        const double di = pii > 0 ? x_[k] * x_[k] / (2 * pii) : std::numeric_limits<double>::infinity();
-        if (di < d) d = di, best = static_cast<int>(i);
+        if (!(pii > 0)) continue;  // the cone Gauss–Bonnet requires
+        rise[i] = x_[k] * x_[k] / (2 * pii);
+        order.push_back(static_cast<int>(i));
     }
-    return best;
+    const int t = std::min<int>(count, static_cast<int>(order.size()));
+    std::partial_sort(order.begin(), order.begin() + t, order.end(), [&](int a, int b) { return rise[a] < rise[b]; });
+    order.resize(t);
+    return order;
 }
 
 void RemovalModel::remove(int index) {

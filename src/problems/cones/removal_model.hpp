@@ -38,6 +38,8 @@ public:
     std::vector<int> cone_vertices() const;
     // Index (into cone_vertices()) of the cone whose removal raises the energy least.
     int cheapest() const;
+    // Indices of the `count` cheapest removals, cheapest first.
+    std::vector<int> cheapest_removals(int count) const;
     void remove(int index);
     // rms_u() if cone `index` were removed. With unit distortion weights RMS u = √(2·energy)
     // and the energy rise is known in O(1); `exact` (or other weights) evaluates the state, O(n|F|).
