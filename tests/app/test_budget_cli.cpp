@@ -77,6 +77,23 @@ TEST_CASE("reweighted rounds appear in the budget path and --budget-no-reweight 
     CHECK(json_number(lw, "budget_final_cones") <= json_number(ln, "budget_final_cones"));
 }
 
+TEST_CASE("exchange moves show in the greedy's progress and --budget-exchange-passes 0 turns them off", "[app]") {
+    const Run with = run(mesh("cow.off") + " --max-rms-u 0.3 --json");
+    const Run without = run(mesh("cow.off") + " --max-rms-u 0.3 --json --budget-exchange-passes 0");
+    INFO(with.err << without.err);
+    REQUIRE(with.status == 0);
+    REQUIRE(without.status == 0);
+    CHECK(with.err.find("exchange moves") != std::string::npos);
+    CHECK(without.err.find("exchange moves") == std::string::npos);
+    const auto lw = with.out.substr(with.out.rfind("\n{") + 1), ln = without.out.substr(without.out.rfind("\n{") + 1);
+    // Moves are kept only where they lower the energy: never more cones, and at the same count
+    // never a higher RMS u.
+    const double cw = json_number(lw, "budget_final_cones"), cn = json_number(ln, "budget_final_cones");
+    CHECK(cw <= cn);
+    if (cw == cn) CHECK(json_number(lw, "budget_rms_u") <= json_number(ln, "budget_rms_u") + 1e-12);
+    CHECK(json_number(lw, "budget_rms_u") <= 0.3);
+}
+
 TEST_CASE("an unmet budget exits 4 and still writes the closest candidate, flagged as not met", "[app]") {
     // RMS u ≤ 1e-4 needs a cone at almost every vertex: the λ path ends before reaching it.
     const fs::path dir = fresh_dir("madcones_cli_budget_unmet");
@@ -101,6 +118,7 @@ TEST_CASE("invalid or conflicting budget options are refused with one line and e
     for (const auto& [args, message] : {std::pair{" --max-rms-u 0", "--max-rms-u"}, std::pair{" --max-rms-u -0.1", "--max-rms-u"},
                                         std::pair{" --max-rms-u nan", "--max-rms-u"}, std::pair{" --cones -1", "--cones"},
                                         std::pair{" --cones 2.5", "--cones"},
+                                        std::pair{" --cones 8 --budget-exchange-passes -1", "--budget-exchange-passes"},
                                         std::pair{" --max-rms-u 0.2 --cones 8", "excludes"},
                                         std::pair{" --cones 8 --no-reoptimize", "--no-reoptimize"},
                                         std::pair{" --max-rms-u 0.2 --no-cones", "--no-cones"}}) {
