@@ -175,6 +175,10 @@ void RemovalModel::remove(int index) {
     kkt_inv_.col(k).setZero();
     alive_[s] = 0;
     cone_slot_.erase(cone_slot_.begin() + index);
+    // Each downdate touches the whole stored inverse, dead rows included: shrink it once a fifth
+    // is dead (thinning 1 344 raw cones to 8 on the torus: 53 % of a --cones run in remove()).
+    const auto live = std::count(alive_.begin(), alive_.end(), 1);
+    if (5 * live < 4 * static_cast<long>(site_.size())) drop_removed();
 }
 
 double RemovalModel::rms_u_after(int index, bool exact) const {
