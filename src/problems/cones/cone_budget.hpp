@@ -17,7 +17,10 @@
 //      least, exactly (removal_model.hpp; smallest |angle| where the model does not apply).
 //      max_rms_u removes while the bound holds, so no single cone of the result can be removed
 //      (re-optimised) without breaking it (with the exact model and unit distortion weights;
-//      otherwise this holds for the cone greedy tried last); max_cones removes down to N. A greedy result wins
+//      otherwise this holds for the cone greedy tried last); max_cones removes down to N. With
+//      the exact model, exchange moves (RemovalModel::exchange_pass) move cones to better sites:
+//      a removal that breaks the bound is kept if moves repair it, and the result is moved to
+//      a local energy minimum at its count (exchange_passes). A greedy result wins
 //      only if it beats every candidate (fewer cones; or lower RMS u with ≤ N cones).
 //   4. (between 2 and 3, reweight_rounds > 0) an iteratively reweighted measure norm
 //      (reweighting.hpp) from the greedy's raw start (max_rms_u without one: the best candidate

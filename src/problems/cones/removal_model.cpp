@@ -265,11 +265,7 @@ bool RemovalModel::exchange(int index, int screened) {
     const int m = static_cast<int>(site_.size());
     const double angle = gain[best] / best_s;
     x -= best_v * angle;
-    fem::Vector u_new = uf_ - Z_ * x.tail(m) - best_z * angle;
-    if (cp.kernel) {
-        const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
-        u_new -= *cp.kernel * (wz.dot(u_new) / wz.dot(*cp.kernel));
-    }
+    const fem::Vector u_new = with_optimal_constant(uf_ - Z_ * x.tail(m) - best_z * angle);
     const double true_energy = 0.5 * u_new.dot(cp.W.cwiseProduct(u_new));
     if (!(true_energy < energy_ * (1 - 1e-10))) return false;
     Eigen::MatrixXd grown(inv.rows() + 1, inv.cols() + 1);
@@ -306,10 +302,11 @@ void RemovalModel::drop_removed() {
     for (int& c : cone_slot_) c = slot_of[c];
 }
 
-fem::Vector RemovalModel::state(const fem::Vector& mu) const {
-    fem::Vector u = uf_ - Z_ * mu;
+fem::Vector RemovalModel::state(const fem::Vector& mu) const { return with_optimal_constant(uf_ - Z_ * mu); }
+
+fem::Vector RemovalModel::with_optimal_constant(fem::Vector u) const {
     const auto& cp = problem_->control_problem();
-    if (cp.kernel) {  // the optimal constant: zᵀWu = 0
+    if (cp.kernel) {  // zᵀWu = 0
         const fem::Vector wz = cp.W.cwiseProduct(*cp.kernel);
         u -= *cp.kernel * (wz.dot(u) / wz.dot(*cp.kernel));
     }

@@ -63,6 +63,7 @@ private:
     int row(int slot) const { return offset_ + slot; }  // a model variable's row in the KKT system
     fem::Vector grounded_solve(const fem::Vector& rhs) const;  // G rhs (0 at the ground index)
     fem::Vector weighted(const fem::Vector& u) const;          // W̃ u
+    fem::Vector with_optimal_constant(fem::Vector u) const;    // u less its W-mean along the kernel
     bool exchange(int index, int screened);
     void drop_removed();  // forgets removed variables (their rows are zero)
     void refit();         // the KKT inverse, solution and energy afresh from Z_ and site_
