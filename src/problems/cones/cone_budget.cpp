@@ -534,8 +534,9 @@ private:
 }  // namespace
 
 namespace {
-// Removals a broken bound may be repaired from by exchange moves (measured: doc/cone-budgets.md).
-constexpr int kRepairedRemovals = 4;
+// Removals (cheapest first) a broken bound may be repaired from by exchange moves; more than one
+// bought spot_low a lower RMS u at the same count for twice the time (doc/cone-budgets.md).
+constexpr int kRepairedRemovals = 1;
 }  // namespace
 
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
