@@ -537,6 +537,37 @@ namespace {
 // Removals (cheapest first) a broken bound may be repaired from by exchange moves; more than one
 // bought spot_low a lower RMS u at the same count for twice the time (doc/cone-budgets.md).
 constexpr int kRepairedRemovals = 1;
+
+// Up to `passes` exchange passes, ending early once `done()` holds or a pass moves nothing;
+// returns the number of cones moved.
+int exchange_until(RemovalModel& m, int passes, const std::function<bool()>& done) {
+    int moves = 0;
+    for (int p = 0; p < passes && !done(); ++p) {
+        const int k = m.exchange_pass();
+        moves += k;
+        if (k == 0) break;
+    }
+    return moves;
+}
+
+struct Repair {
+    RemovalModel model;
+    int removed;  // index into the cone_vertices() before the removal
+    int moves;
+};
+
+// A removal that breaks `keep` where the other cones are may hold once they are moved: the
+// first of the kRepairedRemovals cheapest removals that exchange moves repair.
+std::optional<Repair> repair_by_exchanges(const RemovalModel& m, int passes, const std::function<bool(int, double)>& keep) {
+    for (int r : m.cheapest_removals(kRepairedRemovals)) {
+        RemovalModel moved = m;
+        moved.remove(r);
+        auto holds = [&] { return keep(moved.cones(), moved.rms_u()); };
+        const int moves = exchange_until(moved, passes, holds);
+        if (moves > 0 && holds()) return Repair{std::move(moved), r, moves};
+    }
+    return std::nullopt;
+}
 }  // namespace
 
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
@@ -577,34 +608,17 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                 st.rms_u = m.rms_u_after(i, /*exact=*/false);
                 st.accepted = keep(st.cones, st.rms_u);
                 st.note = "model";
-                if (!st.accepted && exchange_passes > 0) {
-                    // The removal breaks the rule where the cones are; moving the others may
-                    // repair it — tried for the few cheapest removals, cheapest first.
-                    bool repaired = false;
-                    for (int r : m.cheapest_removals(kRepairedRemovals)) {
-                        RemovalModel moved = m;
-                        moved.remove(r);
-                        int passes = 0, moves = 0;
-                        while (passes < exchange_passes && !keep(moved.cones(), moved.rms_u())) {
-                            const int k = moved.exchange_pass();
-                            ++passes;
-                            moves += k;
-                            if (k == 0) break;
-                        }
-                        if (moves > 0 && keep(moved.cones(), moved.rms_u())) {
-                            st.removed_vertex = vertices[r];
-                            st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[r])];
-                            st.rms_u = moved.rms_u();
-                            st.accepted = true;
-                            st.note = "model, after " + std::to_string(moves) + " exchange moves";
-                            record(st);
-                            m = std::move(moved);
-                            repaired = true;
-                            break;
-                        }
+                if (!st.accepted && exchange_passes > 0)
+                    if (auto fix = repair_by_exchanges(m, exchange_passes, keep)) {
+                        st.removed_vertex = vertices[fix->removed];
+                        st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[fix->removed])];
+                        st.rms_u = fix->model.rms_u();
+                        st.accepted = true;
+                        st.note = "model, after " + std::to_string(fix->moves) + " exchange moves";
+                        record(st);
+                        m = std::move(fix->model);
+                        continue;
                     }
-                    if (repaired) continue;
-                }
                 if (!st.accepted) {
                     // The model says stop: the engine decides (and supplies the reported numbers).
                     std::vector<int> support = vertices;
@@ -626,12 +640,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
             }
             if (exchange_passes <= 0) break;
             const double before = m.rms_u();
-            int moves = 0;
-            for (int pass = 0; pass < exchange_passes; ++pass) {
-                const int k = m.exchange_pass();
-                moves += k;
-                if (k == 0) break;
-            }
+            const int moves = exchange_until(m, exchange_passes, [] { return false; });
             if (moves == 0) break;
             GreedyStep st;
             st.removed = 0;
