@@ -72,6 +72,10 @@ int main(int argc, char** argv) {
     cli.add_option("--budget-reweight-rounds", o.budget_reweight_rounds, "budget: number of reweighted convex solves")
         ->check(CLI::Range(0, 20))
         ->capture_default_str();
+    cli.add_option("--budget-exchange-sites", o.budget_exchange_sites,
+                   "budget: candidate sites evaluated exactly per exchange move (those of largest first-order gain)")
+        ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
     cli.add_option("--budget-exchange-passes", o.budget_exchange_passes,
                    "budget: passes of exchange moves (each cone moved to where it lowers the energy most) in the exact greedy; 0: cones keep the candidates' positions")
         ->check(CLI::Range(0, 20))

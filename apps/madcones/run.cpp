@@ -262,7 +262,8 @@ int run(const RunOptions& o) {
         bo.rich_rms_factor = o.budget_rich_rms;
         bo.reweight_rounds = o.budget_no_reweight ? 0 : o.budget_reweight_rounds;
         bo.reweight_epsilon = o.budget_reweight_epsilon;
-        bo.exchange_passes = o.budget_exchange_passes;
+        bo.exchange.passes = o.budget_exchange_passes;
+        bo.exchange.screened = o.budget_exchange_sites;
         budget = problems::solve_cone_budget(cb, *backend, opt, bo);
     } else {
         direct = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report)

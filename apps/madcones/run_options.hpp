@@ -25,7 +25,8 @@ struct RunOptions {
     bool budget_no_reweight = false;  // no iteratively reweighted rounds (problems::BudgetOptions::reweight_rounds = 0)
     double budget_reweight_epsilon = 0.1;  // problems::BudgetOptions::reweight_epsilon
     int budget_reweight_rounds = 3;        // problems::BudgetOptions::reweight_rounds
-    int budget_exchange_passes = 3;        // problems::BudgetOptions::exchange_passes
+    int budget_exchange_passes = 3;        // problems::ExchangeOptions::passes
+    int budget_exchange_sites = 4;         // problems::ExchangeOptions::screened
     bool budget_weakest = false;      // greedy by smallest |angle| instead of the exact removal model         // no warm starts (to measure what they buy)
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;

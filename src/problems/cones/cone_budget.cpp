@@ -295,7 +295,7 @@ private:
                 std::vector<int> v;
                 for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
                 if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
-                                          o_.exchange_passes, out_.greedy, cb_.on_greedy, false))
+                                          o_.exchange, out_.greedy, cb_.on_greedy, false))
                     return Outcome{std::move(*g), i, false};
             }
             return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
@@ -328,7 +328,7 @@ private:
             const control::InitialGuess state{re.solve.u, re.solve.phi, re.solve.mu};
             if (o_.exact_removal && RemovalModel::applicable(*st.problem))
                 if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target,
-                                          o_.exchange_passes, out_.greedy,
+                                          o_.exchange, out_.greedy,
                                           cb_.on_greedy, true))
                     return Outcome{std::move(*g), i, true};
             GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
@@ -540,10 +540,10 @@ constexpr int kRepairedRemovals = 1;
 
 // Up to `passes` exchange passes, ending early once `done()` holds or a pass moves nothing;
 // returns the number of cones moved.
-int exchange_until(RemovalModel& m, int passes, const std::function<bool()>& done) {
+int exchange_until(RemovalModel& m, const ExchangeOptions& x, const std::function<bool()>& done) {
     int moves = 0;
-    for (int p = 0; p < passes && !done(); ++p) {
-        const int k = m.exchange_pass();
+    for (int p = 0; p < x.passes && !done(); ++p) {
+        const int k = m.exchange_pass(x.screened);
         moves += k;
         if (k == 0) break;
     }
@@ -558,12 +558,13 @@ struct Repair {
 
 // A removal that breaks `keep` where the other cones are may hold once they are moved: the
 // first of the kRepairedRemovals cheapest removals that exchange moves repair.
-std::optional<Repair> repair_by_exchanges(const RemovalModel& m, int passes, const std::function<bool(int, double)>& keep) {
+std::optional<Repair> repair_by_exchanges(const RemovalModel& m, const ExchangeOptions& x,
+                                         const std::function<bool(int, double)>& keep) {
     for (int r : m.cheapest_removals(kRepairedRemovals)) {
         RemovalModel moved = m;
         moved.remove(r);
         auto holds = [&] { return keep(moved.cones(), moved.rms_u()); };
-        const int moves = exchange_until(moved, passes, holds);
+        const int moves = exchange_until(moved, x, holds);
         if (moves > 0 && holds()) return Repair{std::move(moved), r, moves};
     }
     return std::nullopt;
@@ -574,7 +575,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target,
-                                          int exchange_passes, std::vector<GreedyStep>& steps,
+                                          const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw) {
     auto t0 = Clock::now();
     auto record = [&](GreedyStep st) {
@@ -608,8 +609,8 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                 st.rms_u = m.rms_u_after(i, /*exact=*/false);
                 st.accepted = keep(st.cones, st.rms_u);
                 st.note = "model";
-                if (!st.accepted && exchange_passes > 0)
-                    if (auto fix = repair_by_exchanges(m, exchange_passes, keep)) {
+                if (!st.accepted && exchange.passes > 0)
+                    if (auto fix = repair_by_exchanges(m, exchange, keep)) {
                         st.removed_vertex = vertices[fix->removed];
                         st.removed_angle = m.engine_mu()[problem.site_of_vertex(vertices[fix->removed])];
                         st.rms_u = fix->model.rms_u();
@@ -638,9 +639,9 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                 }
                 m.remove(i);
             }
-            if (exchange_passes <= 0) break;
+            if (exchange.passes <= 0) break;
             const double before = m.rms_u();
-            const int moves = exchange_until(m, exchange_passes, [] { return false; });
+            const int moves = exchange_until(m, exchange, [] { return false; });
             if (moves == 0) break;
             GreedyStep st;
             st.removed = 0;

@@ -41,6 +41,14 @@
 
 namespace madcones::problems {
 
+// Exchange moves of the exact greedy (RemovalModel::exchange_pass: each cone in turn moved to
+// the site where it lowers the energy most, among the `screened` sites of largest first-order
+// gain). passes = 0: cones keep the candidates' positions.
+struct ExchangeOptions {
+    int passes = 3;
+    int screened = 4;  // 16: armadillo 38 instead of 39 cones, ≈ 2.7× the greedy's time
+};
+
 struct BudgetOptions {
     enum class Kind { max_rms_u, max_cones };
     Kind kind = Kind::max_rms_u;
@@ -63,10 +71,9 @@ struct BudgetOptions {
     // Greedy picks the removal that raises the energy least, exactly, in a dense model
     // (removal_model.hpp) where it applies; false (or not applicable): the smallest |angle|.
     bool exact_removal = true;
-    // With the exact model: passes of exchange moves (RemovalModel::exchange_pass: each cone in
-    // turn moved to the site where it lowers the energy most) when a removal breaks the rule
-    // (keep the removal if the moves repair it) and at the greedy's end; 0: positions stay.
-    int exchange_passes = 3;
+    // With the exact model: exchange moves (ExchangeOptions) when a removal breaks the rule
+    // (keep the removal if the moves repair it) and at the greedy's end.
+    ExchangeOptions exchange;
     // The raw-support greedy start is the largest-λ candidate that is "rich": max_cones at
     // least rich_factor·N raw cones, max_rms_u a raw optimum with RMS u ≤ rich_rms_factor·R.
     // Richer supports give the greedy more sites to choose from (doc/cone-budgets.md).
@@ -158,14 +165,14 @@ struct GreedyOutcome {
 };
 // The same with the exact cheapest removal of removal_model.hpp, checked by the engine where
 // the model says stop and once at the end; nullopt if the model cannot be built or the
-// engine's final configuration breaks `keep`. With exchange_passes > 0 a removal that breaks
+// engine's final configuration breaks `keep`. With exchange.passes > 0 a removal that breaks
 // `keep` is kept if up to that many passes of exchange moves repair it, and the result is
 // polished by such passes at its final count.
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target,
-                                          int exchange_passes, std::vector<GreedyStep>& steps,
+                                          const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw);
 
 GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBackend& backend,
