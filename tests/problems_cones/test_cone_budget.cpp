@@ -91,18 +91,42 @@ TEST_CASE("RMS log scale factor: lumped-mass integral, optimal constant on close
     }
 }
 
-TEST_CASE("removal model predicts the engine's re-optimised energy after removing a cone", "[cones][budget]") {
-    auto backend = control::make_backend("lowrank");
-    // λ small enough for several cones on each.
+namespace {
+
+// The removal model's test problems, solved: a closed surface and two boundary variants, λ
+// small enough for several cones on each.
+struct SolvedCase {
+    std::string label;
+    std::unique_ptr<test::LoadedMesh> mesh;
+    std::unique_ptr<problems::ConeProblem> problem;
+    problems::ConeResult result;
+};
+
+std::vector<SolvedCase> removal_model_cases(control::LinearSolverBackend& backend) {
+    std::vector<SolvedCase> cases;
     for (const auto& [name, variant, lambda] : {std::tuple{"cow.off", "closed", 0.02}, std::tuple{"mushroom.off", "dirichlet", 0.002},
                                                 std::tuple{"mushroom.off", "neumann", 0.002}}) {
-        INFO(name << " " << variant);
-        auto m = test::load_cgal(name);
+        SolvedCase c;
+        c.label = std::string(name) + " " + variant;
+        c.mesh = test::load_cgal(name);
         problems::ConeSettings s;
         s.lambda = lambda;
-        auto p = problems::make_cone_problem(variant, *m->geometry, s);
+        c.problem = problems::make_cone_problem(variant, *c.mesh->geometry, s);
+        c.result = problems::solve_cones(*c.problem, backend);
+        cases.push_back(std::move(c));
+    }
+    return cases;
+}
+
+}  // namespace
+
+TEST_CASE("removal model predicts the engine's re-optimised energy after removing a cone", "[cones][budget]") {
+    auto backend = control::make_backend("lowrank");
+    for (const auto& c : removal_model_cases(*backend)) {
+        INFO(c.label);
+        const auto& p = c.problem;
+        const auto& r = c.result;
         REQUIRE(problems::RemovalModel::applicable(*p));
-        const auto r = problems::solve_cones(*p, *backend);
         REQUIRE(r.reoptimized);
         std::vector<int> support;
         for (const auto& c : r.reoptimized->cones) support.push_back(c.vertex);
@@ -123,14 +147,10 @@ TEST_CASE("removal model predicts the engine's re-optimised energy after removin
 TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisation on the new support", "[cones][budget]") {
     auto backend = control::make_backend("lowrank");
     int moved_somewhere = 0;
-    for (const auto& [name, variant, lambda] : {std::tuple{"cow.off", "closed", 0.02}, std::tuple{"mushroom.off", "dirichlet", 0.002},
-                                                std::tuple{"mushroom.off", "neumann", 0.002}}) {
-        INFO(name << " " << variant);
-        auto m = test::load_cgal(name);
-        problems::ConeSettings s;
-        s.lambda = lambda;
-        auto p = problems::make_cone_problem(variant, *m->geometry, s);
-        const auto r = problems::solve_cones(*p, *backend);
+    for (const auto& c : removal_model_cases(*backend)) {
+        INFO(c.label);
+        const auto& p = c.problem;
+        const auto& r = c.result;
         REQUIRE(r.reoptimized);
         // From the final cones less the cheapest (the rest are then no longer where they should
         // be), and from the raw support thinned to half by removals (its downdated inverse is
