@@ -17,6 +17,20 @@ const control::WeightedL1WithBounds* bounded_l1(const ConeProblem& p) {
 
 bool unbounded(double lo, double hi) { return std::isinf(lo) && lo < 0 && std::isinf(hi) && hi > 0; }
 
+// Fixes the variable in row k at 0 in the KKT inverse `inv` and its solution `x` (rank-one
+// downdate; row and column k become zero); returns the energy's rise. Needs inv(k, k) > 0.
+double downdate(Eigen::MatrixXd& inv, fem::Vector& x, int k) {
+    const double pkk = inv(k, k);
+    const fem::Vector col = inv.col(k);
+    const double rise = x[k] * x[k] / (2 * pkk);
+    x -= col * (x[k] / pkk);
+    inv -= col * col.transpose() / pkk;
+    x[k] = 0;
+    inv.row(k).setZero();
+    inv.col(k).setZero();
+    return rise;
+}
+
 }  // namespace
 
 bool RemovalModel::applicable(const ConeProblem& p) {
@@ -164,15 +178,8 @@ std::vector<int> RemovalModel::cheapest_removals(int count) const {
 void RemovalModel::remove(int index) {
     const int s = cone_slot_.at(index);
     const int k = row(s);
-    const double pss = kkt_inv_(k, k);
-    if (!(pss > 0)) throw std::runtime_error("RemovalModel: cone cannot be removed (Gauss–Bonnet)");
-    const fem::Vector col = kkt_inv_.col(k);
-    energy_ += x_[k] * x_[k] / (2 * pss);
-    x_ -= col * (x_[k] / pss);
-    kkt_inv_ -= col * col.transpose() / pss;
-    x_[k] = 0;
-    kkt_inv_.row(k).setZero();
-    kkt_inv_.col(k).setZero();
+    if (!(kkt_inv_(k, k) > 0)) throw std::runtime_error("RemovalModel: cone cannot be removed (Gauss–Bonnet)");
+    energy_ += downdate(kkt_inv_, x_, k);
     alive_[s] = 0;
     cone_slot_.erase(cone_slot_.begin() + index);
     // Each downdate touches the whole stored inverse, dead rows included: shrink it once a fifth
@@ -204,26 +211,19 @@ int RemovalModel::exchange_pass(int screened) {
     return moved;
 }
 
-// Cone `index` is removed (a rank-one downdate, as in remove()) and a cone is added at the
-// best site j (a bordering): with c = (k_j, Zᵀ W̃ z_j), z_j = G e_j, v = K⁻¹c and
-// s = z_jᵀW̃z_j − cᵀv, the new angle is g_j / s and the energy falls by g_j²/(2s), where
-// g_j = z_jᵀW̃u − k_j ν is the adjoint (G W̃ u)_j less the balance's multiplier — one solve
-// gives it for every site, and only the `screened` largest |g_j| pay for their z_j.
+// Cone `index` is removed (downdate, as in remove()) and a cone is added at the best site j (a
+// bordering): with c = (ζ_j, Zᵀ W̃ y_j), y_j = G e_j, ζ_j the kernel's entry, v = K⁻¹c and
+// s = y_jᵀW̃y_j − cᵀv, the new angle is g_j / s and the energy falls by g_j²/(2s), where
+// g_j = y_jᵀW̃u − ζ_j ν is the adjoint (G W̃ u)_j less the balance's multiplier — one solve
+// gives it for every site, and only the `screened` largest |g_j| pay for their y_j.
 bool RemovalModel::exchange(int index, int screened) {
     const auto& cp = problem_->control_problem();
     const int s = cone_slot_.at(index);
     const int k = row(s);
-    const double pss = kkt_inv_(k, k);
-    if (!(pss > 0)) return false;  // the cone Gauss–Bonnet requires
+    if (!(kkt_inv_(k, k) > 0)) return false;  // the cone Gauss–Bonnet requires
     Eigen::MatrixXd inv = kkt_inv_;
     fem::Vector x = x_;
-    const fem::Vector col = inv.col(k);
-    double energy = energy_ + x[k] * x[k] / (2 * pss);
-    x -= col * (x[k] / pss);
-    inv -= col * col.transpose() / pss;
-    x[k] = 0;
-    inv.row(k).setZero();
-    inv.col(k).setZero();
+    const double energy = energy_ + downdate(inv, x, k);
 
     const fem::Vector mu = x.tail(site_.size());
     const fem::Vector u = uf_ - Z_ * mu;  // W̃ ignores the constant
