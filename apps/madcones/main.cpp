@@ -73,8 +73,12 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0, 20))
         ->capture_default_str();
     cli.add_option("--budget-exchange-sites", o.budget_exchange_sites,
-                   "budget: candidate sites evaluated exactly per exchange move (those of largest first-order gain)")
+                   "budget: sites of largest first-order gain evaluated exactly per exchange move or added cone")
         ->check(CLI::Range(1, 1000))
+        ->capture_default_str();
+    cli.add_option("--budget-exchange-peaks", o.budget_exchange_peaks,
+                   "budget: also evaluated exactly: the largest local maxima of the first-order gain (distinct places; 0: none)")
+        ->check(CLI::Range(0, 1000))
         ->capture_default_str();
     cli.add_option("--budget-exchange-passes", o.budget_exchange_passes,
                    "budget: passes of exchange moves (each cone moved to where it lowers the energy most) in the exact greedy; 0: cones keep the candidates' positions")

@@ -39,6 +39,7 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"budget_reweight_epsilon", o.budget_reweight_epsilon},
         {"budget_exchange_passes", I(o.budget_exchange_passes)},
         {"budget_exchange_sites", I(o.budget_exchange_sites)},
+        {"budget_exchange_peaks", I(o.budget_exchange_peaks)},
         {"feature_size_weights", I(o.feature_size_weights)},
         {"feature_size_epsilon", o.feature_size_epsilon},
         {"cone_weight_file", o.cone_weight_file},

@@ -263,7 +263,8 @@ int run(const RunOptions& o) {
         bo.reweight_rounds = o.budget_no_reweight ? 0 : o.budget_reweight_rounds;
         bo.reweight_epsilon = o.budget_reweight_epsilon;
         bo.exchange.passes = o.budget_exchange_passes;
-        bo.exchange.screened = o.budget_exchange_sites;
+        bo.exchange.sites.top = o.budget_exchange_sites;
+        bo.exchange.sites.peaks = o.budget_exchange_peaks;
         budget = problems::solve_cone_budget(cb, *backend, opt, bo);
     } else {
         direct = o.multires ? problems::solve_cones_multires(*problem, *backend, opt, o.multires_levels, &multires_report)

@@ -26,8 +26,9 @@ struct RunOptions {
     double budget_reweight_epsilon = 0.1;  // problems::BudgetOptions::reweight_epsilon
     int budget_reweight_rounds = 3;        // problems::BudgetOptions::reweight_rounds
     int budget_exchange_passes = 3;        // problems::ExchangeOptions::passes
-    int budget_exchange_sites = 4;         // problems::ExchangeOptions::screened
-    bool budget_weakest = false;      // greedy by smallest |angle| instead of the exact removal model         // no warm starts (to measure what they buy)
+    int budget_exchange_sites = 4;         // problems::SiteScreening::top
+    int budget_exchange_peaks = 16;        // problems::SiteScreening::peaks
+    bool budget_weakest = false;           // greedy by smallest |angle| instead of the exact removal model
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
     double intermediate_tolerance = 1e-3;  // control::SolverOptions::intermediate_tolerance

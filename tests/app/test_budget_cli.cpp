@@ -120,6 +120,7 @@ TEST_CASE("invalid or conflicting budget options are refused with one line and e
                                         std::pair{" --cones 2.5", "--cones"},
                                         std::pair{" --cones 8 --budget-exchange-passes -1", "--budget-exchange-passes"},
                                         std::pair{" --cones 8 --budget-exchange-sites 0", "--budget-exchange-sites"},
+                                        std::pair{" --cones 8 --budget-exchange-peaks -1", "--budget-exchange-peaks"},
                                         std::pair{" --max-rms-u 0.2 --cones 8", "excludes"},
                                         std::pair{" --cones 8 --no-reoptimize", "--no-reoptimize"},
                                         std::pair{" --max-rms-u 0.2 --no-cones", "--no-cones"}}) {

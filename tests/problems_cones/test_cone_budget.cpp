@@ -187,6 +187,76 @@ TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisati
     CHECK(moved_somewhere > 0);
 }
 
+TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisation on the grown support", "[cones][budget]") {
+    auto backend = control::make_backend("lowrank");
+    for (const auto& c : removal_model_cases(*backend)) {
+        INFO(c.label);
+        const auto& p = c.problem;
+        const auto& r = c.result;
+        REQUIRE(r.reoptimized);
+        std::vector<int> support;
+        for (const auto& c : r.reoptimized->cones) support.push_back(c.vertex);
+        // Screening by the largest gains only, and by the distinct peaks as well.
+        for (const int peaks : {0, 16}) {
+            INFO("peaks " << peaks);
+            problems::RemovalModel model(*p, support);
+            const int full = model.cones();
+            while (model.cones() > std::max(1, full / 2)) model.remove(model.cheapest());
+            const int half = model.cones();
+            double energy = model.energy();
+            for (int k = 0; k < full - half; ++k) {
+                REQUIRE(model.add_cone(problems::SiteScreening{4, peaks}));
+                CHECK(model.cones() == half + k + 1);
+                CHECK(model.energy() < energy);
+                energy = model.energy();
+            }
+            const auto vertices = model.cone_vertices();
+            CHECK(std::set<int>(vertices.begin(), vertices.end()).size() == vertices.size());
+            const auto re = problems::reoptimize_on_support(*p, *backend, vertices, r.reoptimized_state, control::SolverOptions{});
+            CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
+            CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(model.rms_u()).epsilon(1e-8));
+            // A Green's function cache smaller than one screening (forgotten mid-way) changes nothing.
+            problems::RemovalModel small(*p, support, 3);
+            while (small.cones() > half) small.remove(small.cheapest());
+            for (int k = 0; k < full - half; ++k) REQUIRE(small.add_cone(problems::SiteScreening{4, peaks}));
+            CHECK(small.exchange_pass(problems::SiteScreening{4, peaks}) == model.exchange_pass(problems::SiteScreening{4, peaks}));
+            CHECK(small.cone_vertices() == model.cone_vertices());
+            CHECK(small.energy() == Approx(model.energy()).epsilon(1e-10));  // block solves round differently
+        }
+    }
+}
+
+TEST_CASE("the forward start grows the sparsest candidate to the bound and is thinned like the others", "[cones][budget]") {
+    problems::BudgetOptions o;
+    o.kind = problems::BudgetOptions::Kind::max_rms_u;
+    o.max_rms_u = 0.3;
+    Budget b = run_budget("cow.off", "closed", o);
+    const auto& r = b.result;
+    REQUIRE(r.met);
+    // The sparsest candidate misses the bound, so the forward start adds cones (removed < 0)
+    // until it holds: that step is within the bound.
+    int sparsest = -1;
+    for (size_t i = 0; i < r.path.size(); ++i)
+        if (r.path[i].converged && r.path[i].reweight_round == 0 && (sparsest < 0 || r.path[i].final_cones < r.path[sparsest].final_cones))
+            sparsest = static_cast<int>(i);
+    REQUIRE(sparsest >= 0);
+    REQUIRE_FALSE(r.path[sparsest].meets);
+    bool grown = false;
+    for (const auto& st : r.greedy)
+        if (st.start_candidate == sparsest && !st.start_raw && st.removed < 0) {
+            grown = true;
+            CHECK(st.accepted);
+            CHECK(st.rms_u <= o.max_rms_u);
+            CHECK(st.cones == r.path[sparsest].final_cones - st.removed);
+        }
+    CHECK(grown);
+    // Without it: no growth step, and never fewer cones than with it.
+    o.forward = false;
+    Budget without = run_budget("cow.off", "closed", o);
+    for (const auto& st : without.result.greedy) CHECK(st.removed >= 0);
+    CHECK(without.result.result.final_configuration().cones.size() >= r.result.final_configuration().cones.size());
+}
+
 TEST_CASE("max-rms-u budget semantics: bound met, and no single cone can be removed without breaking it", "[cones][budget]") {
     problems::BudgetOptions o;
     o.kind = problems::BudgetOptions::Kind::max_rms_u;

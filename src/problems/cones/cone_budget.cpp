@@ -451,6 +451,25 @@ private:
                 if (deep >= 0)
                     if (auto o = thin(deep, true)) outcomes.push_back(std::move(*o));
             }
+            // (e) forward: the sparsest unweighted candidate's final cones, grown by the best
+            // cone at a time until they meet the budget (model_greedy), then thinned.
+            if (o_.forward && o_.exact_removal && RemovalModel::applicable(*store_.front().problem)) {
+                int sparse = -1;
+                for (size_t i = 0; i < out_.path.size(); ++i) {
+                    const auto& c = out_.path[i];
+                    if (!c.converged || reweighted(c) || !store_[i].result.reoptimized) continue;
+                    if (sparse < 0 || c.final_cones < out_.path[sparse].final_cones) sparse = static_cast<int>(i);
+                }
+                if (sparse >= 0) {
+                    const Stored& st = store_[sparse];
+                    std::vector<int> v;
+                    for (const Cone& c : st.result.reoptimized->cones) v.push_back(c.vertex);
+                    auto keep = [this, rms](int, double u) { return rms ? u <= o_.max_rms_u : true; };
+                    if (auto g = model_greedy(*st.problem, backend_, v, st.result.reoptimized_state, so_.solver, sparse, keep,
+                                              rms ? 0 : o_.max_cones, o_.exchange, out_.greedy, cb_.on_greedy, false))
+                        outcomes.push_back(Outcome{std::move(*g), sparse, false});
+                }
+            }
             // (d) every reweighted round: its raw support, and its final cones where they can help.
             for (size_t i = 0; i < out_.path.size(); ++i) {
                 const auto& c = out_.path[i];
@@ -543,7 +562,7 @@ constexpr int kRepairedRemovals = 1;
 int exchange_until(RemovalModel& m, const ExchangeOptions& x, const std::function<bool()>& done) {
     int moves = 0;
     for (int p = 0; p < x.passes && !done(); ++p) {
-        const int k = m.exchange_pass(x.screened);
+        const int k = m.exchange_pass(x.sites);
         moves += k;
         if (k == 0) break;
     }
@@ -593,6 +612,22 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
         auto engine = [&](const std::vector<int>& support, const fem::Vector& mu) {
             return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver);
         };
+        // Growth first, if the start breaks the rule or has fewer than `target` cones (a forward
+        // start): the best cone at a time, as the inverse of the cheapest removal.
+        auto short_of = [&] { return m.cones() < target || !keep(m.cones(), m.rms_u()); };
+        if (short_of()) {
+            const int from = m.cones();
+            while (short_of() && m.add_cone(exchange.sites)) {
+            }
+            GreedyStep st;
+            st.removed = from - m.cones();
+            st.cones = m.cones();
+            st.rms_u = m.rms_u();
+            st.accepted = !short_of();
+            st.note = "model, " + std::to_string(m.cones() - from) + " cones added";
+            record(st);
+            if (!st.accepted) return std::nullopt;
+        }
         // Removals until the rule stops them, then exchange moves at that count; if the moves
         // lowered the energy, the cheapest removal may hold again (so the answer keeps the
         // rule that every single removal breaks the bound). Each round removes a cone or

@@ -38,15 +38,16 @@
 #include <vector>
 
 #include "problems/cones/cone_solver.hpp"
+#include "problems/cones/removal_model.hpp"
 
 namespace madcones::problems {
 
 // Exchange moves of the exact greedy (RemovalModel::exchange_pass: each cone in turn moved to
-// the site where it lowers the energy most, among the `screened` sites of largest first-order
-// gain). passes = 0: cones keep the candidates' positions.
+// the site where it lowers the energy most, among the screened sites). passes = 0: cones keep
+// the candidates' positions.
 struct ExchangeOptions {
     int passes = 3;
-    int screened = 4;  // 16: armadillo 38 instead of 39 cones, ≈ 2.7× the greedy's time
+    SiteScreening sites;  // peaks = 0 (top 4 only): armadillo 39 cones instead of 36
 };
 
 struct BudgetOptions {
@@ -74,6 +75,9 @@ struct BudgetOptions {
     // With the exact model: exchange moves (ExchangeOptions) when a removal breaks the rule
     // (keep the removal if the moves repair it) and at the greedy's end.
     ExchangeOptions exchange;
+    // With the exact model: a forward start too (the sparsest candidate's final cones grown by
+    // the best cone at a time until they meet the budget, then thinned as the others).
+    bool forward = true;
     // The raw-support greedy start is the largest-λ candidate that is "rich": max_cones at
     // least rich_factor·N raw cones, max_rms_u a raw optimum with RMS u ≤ rich_rms_factor·R.
     // Richer supports give the greedy more sites to choose from (doc/cone-budgets.md).

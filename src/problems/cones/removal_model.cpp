@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <stdexcept>
+#include <unordered_map>
 
 #include "problems/cones/rms_log_scale.hpp"
 
@@ -33,6 +34,14 @@ double downdate(Eigen::MatrixXd& inv, fem::Vector& x, int k) {
 
 }  // namespace
 
+// Green's function columns G e_j by site, kept across moves (the screened sites of consecutive
+// moves are mostly the same places: armadillo, most of the greedy's time was these solves) and
+// shared by copies of the model; forgotten all at once when the cap is reached.
+struct RemovalModel::GreenCache {
+    std::unordered_map<int, fem::Vector> columns;
+    size_t max_columns = 0;
+};
+
 bool RemovalModel::applicable(const ConeProblem& p) {
     const auto& cp = p.control_problem();
     const auto* r = bounded_l1(p);
@@ -48,7 +57,8 @@ bool RemovalModel::applicable(const ConeProblem& p) {
     return true;
 }
 
-RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_vertices) : problem_(&p) {
+RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_vertices, size_t green_cache_columns)
+    : problem_(&p) {
     if (!applicable(p)) throw std::logic_error("RemovalModel: problem not applicable");
     const auto& cp = p.control_problem();
     const auto* r = bounded_l1(p);
@@ -84,6 +94,8 @@ RemovalModel::RemovalModel(const ConeProblem& p, const std::vector<int>& cone_ve
     auto factor = std::make_shared<Factor>(Ag);
     if (factor->info() != Eigen::Success) throw std::runtime_error("RemovalModel: factorisation failed");
     factor_ = factor;
+    green_ = std::make_shared<GreenCache>();
+    green_->max_columns = green_cache_columns > 0 ? green_cache_columns : std::max<size_t>(64, static_cast<size_t>(3e7 / n));
 
     Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(kept, m + 1);
     for (int j = 0; j < m; ++j) rhs(pos_[site_[j]], j) = 1.0;
@@ -200,54 +212,62 @@ double RemovalModel::rms_u_after(int index, bool exact) const {
     return rms_log_scale(*problem_, problem_->fields(u, fem::Vector::Zero(u.size()), engine_mu(mu)));
 }
 
-int RemovalModel::exchange_pass(int screened) {
+int RemovalModel::exchange_pass(const SiteScreening& screening) {
     // A fresh inverse of the live support: the downdates from a large raw support (nearly
     // dependent Green's functions of neighbouring sites) leave too little accuracy for the
     // bordering (measured: hand_lowres, 298 → 32 cones, moves that raised the true energy).
     drop_removed();
     refit();
     int moved = 0;
-    for (int i = 0; i < cones(); ++i) moved += exchange(i, screened);
+    for (int i = 0; i < cones(); ++i) moved += exchange(i, screening);
     return moved;
 }
 
-// Cone `index` is removed (downdate, as in remove()) and a cone is added at the best site j (a
-// bordering): with c = (ζ_j, Zᵀ W̃ y_j), y_j = G e_j, ζ_j the kernel's entry, v = K⁻¹c and
-// s = y_jᵀW̃y_j − cᵀv, the new angle is g_j / s and the energy falls by g_j²/(2s), where
-// g_j = y_jᵀW̃u − ζ_j ν is the adjoint (G W̃ u)_j less the balance's multiplier — one solve
-// gives it for every site, and only the `screened` largest |g_j| pay for their y_j.
-bool RemovalModel::exchange(int index, int screened) {
+// The best site to add a cone to the optimum (inv, x) of the model: with c = (ζ_j, Zᵀ W̃ y_j),
+// y_j = G e_j, ζ_j the kernel's entry, v = K⁻¹c and s = y_jᵀW̃y_j − cᵀv (a bordering of the KKT
+// matrix), the new angle is g_j / s and the energy falls by g_j²/(2s), where g_j = y_jᵀW̃u − ζ_j ν
+// is the adjoint (G W̃ u)_j less the balance's multiplier — one solve gives it for every site,
+// and only the screened sites pay for their y_j. Sites of live cones other than
+// `free_slot` (a cone being moved) are not candidates.
+RemovalModel::Addition RemovalModel::best_addition(const Eigen::MatrixXd& inv, const fem::Vector& x, int free_slot,
+                                                   const SiteScreening& screening) const {
     const auto& cp = problem_->control_problem();
-    const int s = cone_slot_.at(index);
-    const int k = row(s);
-    if (!(kkt_inv_(k, k) > 0)) return false;  // the cone Gauss–Bonnet requires
-    Eigen::MatrixXd inv = kkt_inv_;
-    fem::Vector x = x_;
-    const double energy = energy_ + downdate(inv, x, k);
-
     const fem::Vector mu = x.tail(site_.size());
     const fem::Vector u = uf_ - Z_ * mu;  // W̃ ignores the constant
     fem::Vector gain = grounded_solve(weighted(u));
     if (cp.kernel) gain -= *cp.kernel * x[0];
-    // Candidate sites: cone sites outside the live support, not the ground index.
     std::vector<char> taken(gain.size(), 0);
     for (int c : cone_slot_)
-        if (c != s) taken[site_[c]] = 1;
+        if (c != free_slot) taken[site_[c]] = 1;
     std::vector<int> order;
     for (int j = 0; j < problem_->num_sites(); ++j)
         if (problem_->site_kind(j) == SiteKind::cone && !taken[j] && pos_[j] >= 0) order.push_back(j);
-    const int t = std::min<int>(screened, static_cast<int>(order.size()));
-    std::partial_sort(order.begin(), order.begin() + t, order.end(),
-                      [&](int a, int b) { return std::abs(gain[a]) > std::abs(gain[b]); });
-
-    double best_drop = 0, best_s = 0;
-    int best = -1;
-    fem::Vector best_z, best_v;
-    for (int c = 0; c < t; ++c) {
+    // Screened: the largest |g_j| (a cluster around the strongest peak) and the largest local
+    // maxima of |g| over the matrix graph (one site per peak: distinct places). Either alone
+    // was worse somewhere (doc/cone-budgets.md, "Exchange moves").
+    const auto by_gain = [&](int a, int b) { return std::abs(gain[a]) > std::abs(gain[b]); };
+    std::vector<int> local_maxima;
+    if (screening.peaks > 0) {
+        for (int j : order) {
+            bool peak = true;
+            for (control::SparseMatrix::InnerIterator it(cp.A, j); it && peak; ++it)
+                if (it.row() != j && std::abs(gain[it.row()]) > std::abs(gain[j])) peak = false;
+            if (peak) local_maxima.push_back(j);
+        }
+        const int tp = std::min<int>(screening.peaks, static_cast<int>(local_maxima.size()));
+        std::partial_sort(local_maxima.begin(), local_maxima.begin() + tp, local_maxima.end(), by_gain);
+        local_maxima.resize(tp);
+    }
+    const int top = std::min<int>(std::max(screening.top, 0), static_cast<int>(order.size()));
+    std::partial_sort(order.begin(), order.begin() + top, order.end(), by_gain);
+    order.resize(top);
+    for (int j : local_maxima)
+        if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
+    const std::vector<fem::Vector> columns = green_columns(order);
+    Addition best;
+    for (size_t c = 0; c < order.size(); ++c) {
         const int j = order[c];
-        fem::Vector e = fem::Vector::Zero(gain.size());
-        e[j] = 1;
-        const fem::Vector z = grounded_solve(e);
+        const fem::Vector& z = columns[c];
         const fem::Vector wz = weighted(z);
         fem::Vector cj(x.size());
         if (cp.kernel) cj[0] = (*cp.kernel)[j];
@@ -256,33 +276,86 @@ bool RemovalModel::exchange(int index, int screened) {
         const double sj = z.dot(wz) - cj.dot(v);
         if (!(sj > 1e-12 * z.dot(wz))) continue;
         const double drop = gain[j] * gain[j] / (2 * sj);
-        if (drop > best_drop) best_drop = drop, best = j, best_s = sj, best_z = z, best_v = v;
+        if (drop > best.drop) best = Addition{j, drop, gain[j] / sj, sj, z, v};
     }
-    if (best < 0 || !(energy - best_drop < energy_ * (1 - 1e-10))) return false;
+    return best;
+}
 
-    // Accept if the true energy of the moved configuration falls (the bordering's prediction is
-    // only as accurate as the inverse); then border the inverse and forget the old variable.
+std::vector<fem::Vector> RemovalModel::green_columns(const std::vector<int>& sites) const {
+    std::vector<fem::Vector> out(sites.size());
+    std::vector<int> missing;  // indices into sites
+    for (size_t c = 0; c < sites.size(); ++c) {
+        const auto it = green_->columns.find(sites[c]);
+        if (it != green_->columns.end()) out[c] = it->second;
+        else missing.push_back(static_cast<int>(c));
+    }
+    if (missing.empty()) return out;
+    // One multi-column solve (supernodal triangular solves on a block).
+    Eigen::MatrixXd unit = Eigen::MatrixXd::Zero(factor_->rows(), static_cast<int>(missing.size()));
+    for (size_t k = 0; k < missing.size(); ++k) unit(pos_[sites[missing[k]]], static_cast<int>(k)) = 1.0;
+    const Eigen::MatrixXd solved = factor_->solve(unit);
+    if (green_->columns.size() + missing.size() > green_->max_columns) green_->columns.clear();
+    for (size_t k = 0; k < missing.size(); ++k) {
+        fem::Vector z = fem::Vector::Zero(static_cast<int>(pos_.size()));
+        for (size_t i = 0; i < pos_.size(); ++i)
+            if (pos_[i] >= 0) z[i] = solved(pos_[i], static_cast<int>(k));
+        out[missing[k]] = z;
+        green_->columns[sites[missing[k]]] = std::move(z);
+    }
+    return out;
+}
+
+// Applies `a` to (inv, x) if the true energy of the result is below `below` (the bordering's
+// prediction is only as accurate as the inverse); the new variable's slot is returned (−1: not applied).
+int RemovalModel::apply_addition(Eigen::MatrixXd inv, fem::Vector x, const Addition& a, double below) {
+    const auto& cp = problem_->control_problem();
+    if (a.site < 0) return -1;
     const int m = static_cast<int>(site_.size());
-    const double angle = gain[best] / best_s;
-    x -= best_v * angle;
-    const fem::Vector u_new = with_optimal_constant(uf_ - Z_ * x.tail(m) - best_z * angle);
+    x -= a.v * a.angle;
+    const fem::Vector u_new = with_optimal_constant(uf_ - Z_ * x.tail(m) - a.z * a.angle);
     const double true_energy = 0.5 * u_new.dot(cp.W.cwiseProduct(u_new));
-    if (!(true_energy < energy_ * (1 - 1e-10))) return false;
+    if (!(true_energy < below)) return -1;
     Eigen::MatrixXd grown(inv.rows() + 1, inv.cols() + 1);
-    grown.topLeftCorner(inv.rows(), inv.cols()) = inv + best_v * best_v.transpose() / best_s;
-    grown.topRightCorner(inv.rows(), 1) = -best_v / best_s;
-    grown.bottomLeftCorner(1, inv.cols()) = -best_v.transpose() / best_s;
-    grown(inv.rows(), inv.cols()) = 1 / best_s;
+    grown.topLeftCorner(inv.rows(), inv.cols()) = inv + a.v * a.v.transpose() / a.s;
+    grown.topRightCorner(inv.rows(), 1) = -a.v / a.s;
+    grown.bottomLeftCorner(1, inv.cols()) = -a.v.transpose() / a.s;
+    grown(inv.rows(), inv.cols()) = 1 / a.s;
     kkt_inv_ = std::move(grown);
     x_.resize(x.size() + 1);
-    x_ << x, angle;
+    x_ << x, a.angle;
     Z_.conservativeResize(Eigen::NoChange, m + 1);
-    Z_.col(m) = best_z;
-    site_.push_back(best);
-    alive_[s] = 0;
+    Z_.col(m) = a.z;
+    site_.push_back(a.site);
     alive_.push_back(1);
-    cone_slot_[index] = m;
     energy_ = true_energy;
+    return m;
+}
+
+// Cone `index` removed (downdate, as in remove()) and a cone added at the best site, if that
+// lowers the energy.
+bool RemovalModel::exchange(int index, const SiteScreening& screening) {
+    const int s = cone_slot_.at(index);
+    const int k = row(s);
+    if (!(kkt_inv_(k, k) > 0)) return false;  // the cone Gauss–Bonnet requires
+    Eigen::MatrixXd inv = kkt_inv_;
+    fem::Vector x = x_;
+    const double energy = energy_ + downdate(inv, x, k);
+    const Addition a = best_addition(inv, x, s, screening);
+    if (a.site < 0 || !(energy - a.drop < energy_ * (1 - 1e-10))) return false;
+    const int slot = apply_addition(std::move(inv), std::move(x), a, energy_ * (1 - 1e-10));
+    if (slot < 0) return false;
+    alive_[s] = 0;
+    cone_slot_[index] = slot;
+    return true;
+}
+
+bool RemovalModel::add_cone(const SiteScreening& screening) {
+    drop_removed();
+    refit();
+    const Addition a = best_addition(kkt_inv_, x_, -1, screening);
+    const int slot = apply_addition(kkt_inv_, x_, a, energy_ * (1 - 1e-10));
+    if (slot < 0) return false;
+    cone_slot_.push_back(slot);
     return true;
 }
 

@@ -23,16 +23,24 @@
 #include <memory>
 #include <vector>
 
-#include <Eigen/SparseCholesky>
+#include <Eigen/CholmodSupport>
 
 #include "problems/cones/cone_problem.hpp"
 
 namespace madcones::problems {
 
+// The sites a move or an addition evaluates exactly; each costs a solve with A's factor.
+struct SiteScreening {
+    int top = 4;     // the largest first-order gains |g_j| (neighbours of the strongest peak)
+    int peaks = 16;  // the largest local maxima of |g| over the matrix graph (distinct places)
+};
+
 class RemovalModel {
 public:
     static bool applicable(const ConeProblem& problem);
-    RemovalModel(const ConeProblem& problem, const std::vector<int>& cone_vertices);
+    // `green_cache_columns`: how many Green's function columns of screened sites are kept (0:
+    // as many as fit in ≈ 240 MB).
+    RemovalModel(const ConeProblem& problem, const std::vector<int>& cone_vertices, size_t green_cache_columns = 0);
 
     int cones() const { return static_cast<int>(cone_slot_.size()); }
     std::vector<int> cone_vertices() const;
@@ -45,9 +53,12 @@ public:
     // and the energy rise is known in O(1); `exact` (or other weights) evaluates the state, O(n|F|).
     double rms_u_after(int index, bool exact = true) const;
     // Moves each cone in turn to the site where (after its removal) a cone lowers the energy
-    // most — among the `screened` sites of largest first-order gain, evaluated exactly — if
-    // that lowers the energy. Returns the number of cones moved.
-    int exchange_pass(int screened = 4);
+    // most — among the screened sites, evaluated exactly — if that lowers the energy.
+    // Returns the number of cones moved.
+    int exchange_pass(const SiteScreening& screening = {});
+    // Adds a cone at the site where it lowers the energy most (among the screened sites,
+    // evaluated exactly); false if no site lowers it.
+    bool add_cone(const SiteScreening& screening = {});
     double energy() const;  // ½uᵀW̃u at the current optimum
     double rms_u() const;   // rms_log_scale of the current optimum
     // Engine vectors of the current optimum (a start for the engine's re-optimisation).
@@ -55,7 +66,7 @@ public:
     fem::Vector engine_mu() const;
 
 private:
-    using Factor = Eigen::SimplicialLDLT<control::SparseMatrix>;
+    using Factor = Eigen::CholmodDecomposition<control::SparseMatrix, Eigen::Lower>;
     fem::Vector state() const { return state(mu()); }
     fem::Vector state(const fem::Vector& mu) const;
     fem::Vector engine_mu(const fem::Vector& mu) const;
@@ -64,12 +75,22 @@ private:
     fem::Vector grounded_solve(const fem::Vector& rhs) const;  // G rhs (0 at the ground index)
     fem::Vector weighted(const fem::Vector& u) const;          // W̃ u
     fem::Vector with_optimal_constant(fem::Vector u) const;    // u less its W-mean along the kernel
-    bool exchange(int index, int screened);
+    bool exchange(int index, const SiteScreening& screening);
+    struct Addition {
+        int site = -1;  // engine index; −1: none lowers the energy
+        double drop = 0, angle = 0, s = 0;
+        fem::Vector z, v;  // G e_site and K⁻¹c (the bordering)
+    };
+    Addition best_addition(const Eigen::MatrixXd& inv, const fem::Vector& x, int free_slot, const SiteScreening& screening) const;
+    int apply_addition(Eigen::MatrixXd inv, fem::Vector x, const Addition& a, double below);
     void drop_removed();  // forgets removed variables (their rows are zero)
     void refit();         // the KKT inverse, solution and energy afresh from Z_ and site_
 
     const ConeProblem* problem_;
     std::shared_ptr<const Factor> factor_;  // grounded A (copies of the model share it)
+    struct GreenCache;
+    std::shared_ptr<GreenCache> green_;     // G e_j of screened sites (shared by copies too)
+    std::vector<fem::Vector> green_columns(const std::vector<int>& sites) const;
     std::vector<int> pos_;                  // engine index → row of the grounded A (−1: the ground)
     std::vector<int> site_;       // engine index of each model variable
     std::vector<int> cone_slot_;  // model variables that are cones (removable), in order
