@@ -59,6 +59,13 @@ Budget run_budget(const std::string& mesh_name, const std::string& variant, prob
     return b;
 }
 
+problems::BudgetOptions rms_budget(double bound) {
+    problems::BudgetOptions o;
+    o.kind = problems::BudgetOptions::Kind::max_rms_u;
+    o.max_rms_u = bound;
+    return o;
+}
+
 }  // namespace
 
 TEST_CASE("RMS log scale factor: lumped-mass integral, optimal constant on closed surfaces, sign-free", "[cones][budget]") {
@@ -118,6 +125,23 @@ std::vector<SolvedCase> removal_model_cases(control::LinearSolverBackend& backen
     return cases;
 }
 
+std::vector<int> vertices_of(const problems::ConeConfiguration& configuration) {
+    std::vector<int> v;
+    for (const auto& c : configuration.cones) v.push_back(c.vertex);
+    return v;
+}
+
+// The model's cones are distinct and its energy and RMS u are the engine's re-optimisation on
+// its support (to 1e-8).
+void check_against_engine(const problems::ConeProblem& p, control::LinearSolverBackend& backend,
+                          const problems::RemovalModel& model, const control::InitialGuess& start) {
+    const auto vertices = model.cone_vertices();
+    CHECK(std::set<int>(vertices.begin(), vertices.end()).size() == vertices.size());
+    const auto re = problems::reoptimize_on_support(p, backend, vertices, start, control::SolverOptions{});
+    CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
+    CHECK(problems::rms_log_scale(p, re.configuration.fields) == Approx(model.rms_u()).epsilon(1e-8));
+}
+
 }  // namespace
 
 TEST_CASE("removal model predicts the engine's re-optimised energy after removing a cone", "[cones][budget]") {
@@ -128,8 +152,7 @@ TEST_CASE("removal model predicts the engine's re-optimised energy after removin
         const auto& r = c.result;
         REQUIRE(problems::RemovalModel::applicable(*p));
         REQUIRE(r.reoptimized);
-        std::vector<int> support;
-        for (const auto& c : r.reoptimized->cones) support.push_back(c.vertex);
+        const std::vector<int> support = vertices_of(*r.reoptimized);
         REQUIRE(support.size() >= 3);
         problems::RemovalModel model(*p, support);
         CHECK(model.energy() == Approx(r.reoptimized->energy).epsilon(1e-8));
@@ -157,8 +180,7 @@ TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisati
         // the inaccurate case: nearly dependent columns of neighbouring sites).
         for (const bool raw : {false, true}) {
             INFO((raw ? "raw support" : "final cones"));
-            std::vector<int> support;
-            for (const auto& c : (raw ? r.raw.cones : r.reoptimized->cones)) support.push_back(c.vertex);
+            const std::vector<int> support = vertices_of(raw ? r.raw : *r.reoptimized);
             problems::RemovalModel model(*p, support);
             const int keep = raw ? static_cast<int>(support.size()) / 2 : static_cast<int>(support.size()) - 1;
             while (model.cones() > keep) model.remove(model.cheapest());
@@ -176,11 +198,7 @@ TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisati
                 energy = model.energy();
             }
             // The bordering formulas against the engine: the same energy on the moved support.
-            const auto vertices = model.cone_vertices();
-            CHECK(std::set<int>(vertices.begin(), vertices.end()).size() == vertices.size());
-            const auto re = problems::reoptimize_on_support(*p, *backend, vertices, r.reoptimized_state, control::SolverOptions{});
-            CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
-            CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(model.rms_u()).epsilon(1e-8));
+            check_against_engine(*p, *backend, model, r.reoptimized_state);
             CHECK(model.rms_u_after(model.cheapest()) > model.rms_u());
         }
     }
@@ -194,8 +212,7 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
         const auto& p = c.problem;
         const auto& r = c.result;
         REQUIRE(r.reoptimized);
-        std::vector<int> support;
-        for (const auto& c : r.reoptimized->cones) support.push_back(c.vertex);
+        const std::vector<int> support = vertices_of(*r.reoptimized);
         // Screening by the largest gains only, and by the distinct peaks as well.
         for (const int peaks : {0, 16}) {
             INFO("peaks " << peaks);
@@ -210,11 +227,7 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
                 CHECK(model.energy() < energy);
                 energy = model.energy();
             }
-            const auto vertices = model.cone_vertices();
-            CHECK(std::set<int>(vertices.begin(), vertices.end()).size() == vertices.size());
-            const auto re = problems::reoptimize_on_support(*p, *backend, vertices, r.reoptimized_state, control::SolverOptions{});
-            CHECK(re.configuration.energy == Approx(model.energy()).epsilon(1e-8));
-            CHECK(problems::rms_log_scale(*p, re.configuration.fields) == Approx(model.rms_u()).epsilon(1e-8));
+            check_against_engine(*p, *backend, model, r.reoptimized_state);
             // A Green's function cache smaller than one screening (forgotten mid-way) changes nothing.
             problems::RemovalModel small(*p, support, 3);
             while (small.cones() > half) small.remove(small.cheapest());
@@ -227,9 +240,7 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
 }
 
 TEST_CASE("the forward start grows the sparsest candidate to the bound and is thinned like the others", "[cones][budget]") {
-    problems::BudgetOptions o;
-    o.kind = problems::BudgetOptions::Kind::max_rms_u;
-    o.max_rms_u = 0.3;
+    problems::BudgetOptions o = rms_budget(0.3);
     Budget b = run_budget("cow.off", "closed", o);
     const auto& r = b.result;
     REQUIRE(r.met);
@@ -258,9 +269,7 @@ TEST_CASE("the forward start grows the sparsest candidate to the bound and is th
 }
 
 TEST_CASE("max-rms-u budget semantics: bound met, and no single cone can be removed without breaking it", "[cones][budget]") {
-    problems::BudgetOptions o;
-    o.kind = problems::BudgetOptions::Kind::max_rms_u;
-    o.max_rms_u = 0.3;
+    problems::BudgetOptions o = rms_budget(0.3);
     Budget b = run_budget("cow.off", "closed", o);
     const auto& r = b.result;
     REQUIRE(r.met);

@@ -281,6 +281,19 @@ private:
         bool raw;
     };
 
+    // How far a greedy start may be grown (model_greedy): no further than the largest raw
+    // support seen (an unreachable bound must not grow the model to every vertex), max_cones
+    // not beyond N, and max_rms_u not at all if no candidate meets the bound (nor would growth).
+    int grow_limit() const {
+        const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
+        int limit = 0;
+        bool any_meets = false;
+        for (const auto& c : out_.path)
+            if (c.converged) limit = std::max(limit, c.raw_cones), any_meets |= c.meets;
+        if (rms) return any_meets ? limit : 0;
+        return std::min(limit, o_.max_cones);
+    }
+
     // Greedy thinning from candidate `i`: its final cones, or (raw) its whole raw support with
     // angles re-optimised (no merging: the weakest members of a cluster go first instead).
     std::optional<Outcome> thin(int i, bool raw) {
@@ -295,7 +308,7 @@ private:
                 std::vector<int> v;
                 for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
                 if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
-                                          o_.exchange, out_.greedy, cb_.on_greedy, false))
+                                          grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false))
                     return Outcome{std::move(*g), i, false};
             }
             return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
@@ -328,7 +341,7 @@ private:
             const control::InitialGuess state{re.solve.u, re.solve.phi, re.solve.mu};
             if (o_.exact_removal && RemovalModel::applicable(*st.problem))
                 if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target,
-                                          o_.exchange, out_.greedy,
+                                          grow_limit(), o_.exchange, out_.greedy,
                                           cb_.on_greedy, true))
                     return Outcome{std::move(*g), i, true};
             GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
@@ -466,7 +479,7 @@ private:
                     for (const Cone& c : st.result.reoptimized->cones) v.push_back(c.vertex);
                     auto keep = [this, rms](int, double u) { return rms ? u <= o_.max_rms_u : true; };
                     if (auto g = model_greedy(*st.problem, backend_, v, st.result.reoptimized_state, so_.solver, sparse, keep,
-                                              rms ? 0 : o_.max_cones, o_.exchange, out_.greedy, cb_.on_greedy, false))
+                                              rms ? 0 : o_.max_cones, grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false))
                         outcomes.push_back(Outcome{std::move(*g), sparse, false});
                 }
             }
@@ -593,7 +606,7 @@ std::optional<Repair> repair_by_exchanges(const RemovalModel& m, const ExchangeO
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
-                                          const std::function<bool(int, double)>& keep, int target,
+                                          const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw) {
     auto t0 = Clock::now();
@@ -613,11 +626,12 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
             return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver);
         };
         // Growth first, if the start breaks the rule or has fewer than `target` cones (a forward
-        // start): the best cone at a time, as the inverse of the cheapest removal.
+        // start): the best cone at a time, as the inverse of the cheapest removal. The limit keeps
+        // an unreachable bound from growing the model to every vertex.
         auto short_of = [&] { return m.cones() < target || !keep(m.cones(), m.rms_u()); };
         if (short_of()) {
             const int from = m.cones();
-            while (short_of() && m.add_cone(exchange.sites)) {
+            while (short_of() && m.cones() < grow_limit && m.add_cone(exchange.sites)) {
             }
             GreedyStep st;
             st.removed = from - m.cones();

@@ -8,12 +8,14 @@
 //      λ), each convex solve warm-started from the previous optimum with a shortened γ schedule
 //      (cold solve if that fails), every candidate certified (its duality gap is recorded);
 //   2. bisection in log λ between the two path candidates that bracket the budget;
-//   3. greedy removal, re-optimising after each step, from up to three starts (and step 4's):
+//   3. greedy removal, re-optimising after each step, from up to four starts (and step 4's):
 //      (a) a candidate's final cones (max_rms_u: the best candidate within the bound; max_cones: the
 //      one with the fewest cones above N); (b) the raw, unmerged support of the largest-λ
 //      "rich" candidate (raw optimum within the bound; max_cones: ≥ rich_factor·N raw cones);
 //      (c) max_cones only: a raw support two path steps further down ("deep": both signs of
-//      cones on closed surfaces). Each step removes the cone whose removal raises the energy
+//      cones on closed surfaces); (e) with the exact model, the sparsest candidate's final cones
+//      grown by the best cone at a time until they meet the budget ("forward"). Each step
+//      removes the cone whose removal raises the energy
 //      least, exactly (removal_model.hpp; smallest |angle| where the model does not apply).
 //      max_rms_u removes while the bound holds, so no single cone of the result can be removed
 //      (re-optimised) without breaking it (with the exact model and unit distortion weights;
@@ -171,11 +173,13 @@ struct GreedyOutcome {
 // the model says stop and once at the end; nullopt if the model cannot be built or the
 // engine's final configuration breaks `keep`. With exchange.passes > 0 a removal that breaks
 // `keep` is kept if up to that many passes of exchange moves repair it, and the result is
-// polished by such passes at its final count.
+// polished by such passes at its final count. A start that breaks `keep` or has fewer than
+// `target` cones is first grown by the best cone at a time (RemovalModel::add_cone), to at
+// most `grow_limit` cones (nullopt if that does not reach the rule; 0: never grown).
 std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                           const std::vector<int>& start, const control::InitialGuess& start_state,
                                           const control::SolverOptions& solver, int start_candidate,
-                                          const std::function<bool(int, double)>& keep, int target,
+                                          const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw);
 
