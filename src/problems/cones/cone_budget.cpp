@@ -464,24 +464,18 @@ private:
                 if (deep >= 0)
                     if (auto o = thin(deep, true)) outcomes.push_back(std::move(*o));
             }
-            // (e) forward: the sparsest unweighted candidate's final cones, grown by the best
-            // cone at a time until they meet the budget (model_greedy), then thinned.
+            // (e) forward: the sparsest unweighted candidate's final cones, which model_greedy
+            // grows by the best cone at a time until they meet the budget, then thins (only with
+            // the exact model: the fallback greedy cannot grow; and not twice from start (a)).
             if (o_.forward && o_.exact_removal && RemovalModel::applicable(*store_.front().problem)) {
                 int sparse = -1;
                 for (size_t i = 0; i < out_.path.size(); ++i) {
                     const auto& c = out_.path[i];
-                    if (!c.converged || reweighted(c) || !store_[i].result.reoptimized) continue;
+                    if (!c.converged || reweighted(c)) continue;
                     if (sparse < 0 || c.final_cones < out_.path[sparse].final_cones) sparse = static_cast<int>(i);
                 }
-                if (sparse >= 0) {
-                    const Stored& st = store_[sparse];
-                    std::vector<int> v;
-                    for (const Cone& c : st.result.reoptimized->cones) v.push_back(c.vertex);
-                    auto keep = [this, rms](int, double u) { return rms ? u <= o_.max_rms_u : true; };
-                    if (auto g = model_greedy(*st.problem, backend_, v, st.result.reoptimized_state, so_.solver, sparse, keep,
-                                              rms ? 0 : o_.max_cones, grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false))
-                        outcomes.push_back(Outcome{std::move(*g), sparse, false});
-                }
+                if (sparse >= 0 && sparse != a)
+                    if (auto o = thin(sparse, false)) outcomes.push_back(std::move(*o));
             }
             // (d) every reweighted round: its raw support, and its final cones where they can help.
             for (size_t i = 0; i < out_.path.size(); ++i) {
