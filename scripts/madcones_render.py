@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""madcones-render: pictures of a madcones results file (HDF5, layout version 1).
+"""madcones-render: pictures of a madcones results file (HDF5, layout version 2).
 
   madcones-render RESULTS.h5 [--output PREFIX] [--field final_log_scale_factor]
 
@@ -82,8 +82,9 @@ def render_mesh(f, field, path, dpi=110):
     fig.colorbar(sm, ax=axes, shrink=0.7, label=field.replace("_", " "))
     a = f.attrs
     p = f["/parameters"].attrs
-    fig.suptitle("%s   λ = %g, %s: %d cones, total %.3gπ, energy %.4g" % (
-        os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], len(cones),
+    fig.suptitle("%s   λ = %g, %s: %d cone%s, angle sum %.3gπ, Σ|angle| %.3gπ, energy %.4g" % (
+        os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], len(cones), "" if len(cones) == 1 else "s",
+        cones["angle"].sum() / np.pi if len(cones) else 0.0,
         np.abs(cones["angle"]).sum() / np.pi if len(cones) else 0.0,
         f["/energies"].attrs["final" if field.startswith("final") else "optimum"]), fontsize=10)
     fig.savefig(path, bbox_inches="tight")

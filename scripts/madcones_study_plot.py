@@ -125,8 +125,8 @@ def plot_cones(f, s, path):
     a2.set_xlabel("λ")
     a2.set_ylabel("energy ½∫u²", color="C2")
     b = a2.twinx()
-    b.plot(lam, s["total_angle_final_over_pi"], "s--", color="C3", label="total |angle| / π")
-    b.set_ylabel("total |cone angle| / π", color="C3")
+    b.plot(lam, s["abs_angle_sum_final_over_pi"], "s--", color="C3", label="Σ|angle| / π")
+    b.set_ylabel("Σ|cone angle| / π", color="C3")
     a2.grid(True, which="both", alpha=0.3)
     a = f.attrs
     fig.suptitle("%s (%s, %d vertices), variant %s" % (os.path.basename(a["source"]), a["source_kind"], a.get("vertices", 0),
@@ -219,8 +219,8 @@ def main():
     a = ap.parse_args()
     base = a.study[:-3] if a.study.endswith(".h5") else a.study
     with h5py.File(a.study, "r") as f:
-        if f.attrs.get("format") != "madcones-study" or f.attrs.get("format_version") != 1:
-            sys.exit("madcones-study-plot: %s: not a madcones-study file of version 1" % a.study)
+        if f.attrs.get("format") != "madcones-study" or f.attrs.get("format_version") != 2:
+            sys.exit("madcones-study-plot: %s: not a madcones-study file of version 2" % a.study)
         s = f["/summary"][...]
         if f.attrs["mode"] == "levels":
             plot_iterations(f, s, a.iterations_png or base + ".iterations.png")

@@ -34,10 +34,15 @@ void print_attributes(const io::Hdf5File& f, const std::string& obj, const char*
 void print_cones(const io::Hdf5File& f, const std::string& table, size_t limit) {
     const auto v = f.read_table_column_int(table, "vertex");
     const auto a = f.read_table_column(table, "angle");
-    double total = 0;
-    for (double x : a) total += std::abs(x);
-    std::printf("%s: %zu cones, total angle %.6gπ\n", table.c_str(), v.size(), total / std::numbers::pi);
-    for (size_t k = 0; k < v.size() && k < limit; ++k) std::printf("  %8d  %+.10f\n", v[k], a[k]);
+    double sum = 0, abs_sum = 0;
+    for (double x : a) sum += x, abs_sum += std::abs(x);
+    std::printf("%s: %zu cone%s, angle sum %.6gπ, Σ|angle| %.6gπ\n", table.c_str(), v.size(), v.size() == 1 ? "" : "s",
+                sum / std::numbers::pi, abs_sum / std::numbers::pi);
+    // Version 2 files say where each cone is in the mesh file (it differs after a repair).
+    const bool file_column = f.read_int_attribute("/", "format_version") >= 2;
+    const auto fv = file_column ? f.read_table_column_int(table, "file_vertex") : v;
+    std::printf("  %8s  %8s  %s\n", "vertex", "in file", "angle defect");
+    for (size_t k = 0; k < v.size() && k < limit; ++k) std::printf("  %8d  %8d  %+.10f\n", v[k], fv[k], a[k]);
     if (v.size() > limit) std::printf("  … %zu more\n", v.size() - limit);
 }
 

@@ -130,6 +130,14 @@ int main(int argc, char** argv) {
     auto* nocones = cli.add_flag_callback("--no-cones", [&o] { o.allow_cones = false; }, "the no-cone reference (Fig. 10a): optimise the boundary only");
     cli.add_option("--boundary-lambda", o.boundary_lambda, "corner penalty of the polygonal variant (default: λ)")->check(PositiveFinite);
     cli.add_option("--cone-tolerance", o.cone_tolerance, "|φ| above this is a cone")->check(PositiveFinite)->capture_default_str();
+    cli.add_option("--merge-radius", o.merge_radius,
+                   "largest radius of a cluster of raw cones merged into one (edge-path length, unit-area mesh; 0: never merge)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
+    cli.add_option("--merge-energy-tolerance", o.merge_energy_tolerance,
+                   "a merge is made only if the energy rises by at most this fraction of the optimum's (+1e-6)")
+        ->check(CLI::Range(0.0, 10.0))
+        ->capture_default_str();
     auto* noreopt = cli.add_flag_callback("--no-reoptimize", [&o] { o.reoptimize = false; }, "do not re-optimise angles on the merged cones");
     cli.add_flag("--one-based", o.one_based, "1-based vertex indices in .cones.txt and --free-cones");
     cli.add_flag_callback("--no-pictures", [&o] { o.pictures = false; }, "do not render PNG pictures with --output");

@@ -27,6 +27,8 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
         {"stage2_only", I(o.stage2_only)},
         {"intermediate_tolerance", o.intermediate_tolerance},
         {"cone_tolerance", o.cone_tolerance},
+        {"merge_radius", o.merge_radius},
+        {"merge_energy_tolerance", o.merge_energy_tolerance},
         {"reoptimize", I(o.reoptimize)},
         {"allow_cones", I(o.allow_cones)},
         {"angle_lower", o.angle_lower.value_or(-INFINITY)},
@@ -59,6 +61,12 @@ std::vector<problems::Parameter> parameters_of(const RunOptions& o, const proble
     return p;
 }
 
+std::vector<int> file_vertices(const io::VertexNumbering& numbering, int n) {
+    std::vector<int> out;
+    for (int v = 0; v < n; ++v) out.push_back(numbering.to_file(v) - numbering.base());
+    return out;
+}
+
 std::string now_iso8601() {
     const std::time_t t = std::time(nullptr);
     char buf[32];
@@ -79,7 +87,7 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
                                          parameters_of(in.options, r),
                                          {kVersion, kGitHash, in.options.command_line, in.options.input,
                                           problems::file_hash_fnv1a64(in.options.input), now_iso8601()},
-                                         in.total_seconds, in.budget};
+                                         in.total_seconds, in.budget, file_vertices(in.numbering, in.unit_mesh.num_vertices())};
     problems::write_results_h5(h5, content);
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.original_mesh.num_vertices(),
                                  in.original_mesh.num_triangles());
@@ -92,8 +100,10 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
     problems::ConeFileHeader header{in.options.input, r.variant, r.lambda,
                                     r.reoptimized ? "merged cones, angles re-optimised on that support"
                                                   : "merged cones (one per edge-connected cluster)"};
-    problems::write_cone_file(out.stage(prefix + ".cones.txt"), r.final_configuration().cones, header,
-                              in.options.one_based ? 1 : 0);
+    std::vector<problems::Cone> file_cones;  // indices of the mesh file, whatever reading repaired
+    for (const auto& c : r.final_configuration().cones)
+        file_cones.push_back({in.numbering.to_file(c.vertex) - in.numbering.base(), c.angle});
+    problems::write_cone_file(out.stage(prefix + ".cones.txt"), file_cones, header, in.numbering.base());
     if (in.options.pictures) {
         // Pictures are rendered from the (staged) results file by the Python tool; if Python,
         // h5py or matplotlib is missing the run still succeeds, with a warning.

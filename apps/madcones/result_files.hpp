@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "apps/madcones/run_options.hpp"
+#include "io/vertex_numbering.hpp"
 #include "problems/cones/cone_budget.hpp"
 
 namespace madcones::app {
@@ -17,6 +18,7 @@ struct ResultFilesInput {
     const problems::ConeProblem& problem;
     const problems::ConeResult& result;
     double total_seconds;
+    const io::VertexNumbering& numbering;  // cone files refer to the mesh file's vertices
     const problems::BudgetResult* budget = nullptr;  // --max-rms-u / --cones: /budget and PREFIX.budget.png
 };
 

@@ -12,6 +12,7 @@
 #include "io/output_set.hpp"
 #include "io/read_mesh.hpp"
 #include "io/vertex_data.hpp"
+#include "io/vertex_numbering.hpp"
 #include "problems/cones/cone_budget.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
@@ -23,8 +24,12 @@ namespace madcones::app {
 
 namespace {
 
-problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometry& g) {
-    const int n = g.mesh().num_vertices();
+// "1 cone", "8 cones".
+std::string plural(size_t n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+
+// Per-vertex files and vertex indices refer to the mesh file (io::VertexNumbering).
+problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometry& g, const io::VertexNumbering& numbering) {
+    const int n = numbering.file_vertices();
     problems::ConeSettings s;
     s.lambda = o.lambda;
     if (o.feature_size_weights) {
@@ -32,19 +37,15 @@ problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometr
         s.distortion_weight = w.distortion;
         s.cone_weight = w.cone;
     }
-    if (!o.cone_weight_file.empty()) s.cone_weight = io::read_vertex_values(o.cone_weight_file, n);
-    if (!o.distortion_weight_file.empty()) s.distortion_weight = io::read_vertex_values(o.distortion_weight_file, n);
-    if (!o.no_cone_file.empty()) s.no_cone = io::read_vertex_mask(o.no_cone_file, n);
-    if (!o.no_distortion_file.empty()) s.no_distortion = io::read_vertex_mask(o.no_distortion_file, n);
-    const int base = o.one_based ? 1 : 0;
-    for (int v : o.free_cones) {
-        if (v - base < 0 || v - base >= n)
-            throw std::invalid_argument("--free-cones: vertex " + std::to_string(v) + " is out of range (" +
-                                        std::to_string(base) + "…" + std::to_string(n - 1 + base) + ")");
-        s.free_cones.push_back(v - base);
-    }
+    if (!o.cone_weight_file.empty()) s.cone_weight = numbering.pull_back(io::read_vertex_values(o.cone_weight_file, n));
+    if (!o.distortion_weight_file.empty())
+        s.distortion_weight = numbering.pull_back(io::read_vertex_values(o.distortion_weight_file, n));
+    if (!o.no_cone_file.empty()) s.no_cone = numbering.pull_back(io::read_vertex_mask(o.no_cone_file, n));
+    if (!o.no_distortion_file.empty()) s.no_distortion = numbering.pull_back(io::read_vertex_mask(o.no_distortion_file, n));
+    for (int v : o.free_cones) s.free_cones.push_back(numbering.from_file(v, "--free-cones"));
     if (!o.free_cones_file.empty())
-        for (int v : io::read_vertex_indices(o.free_cones_file, n, base)) s.free_cones.push_back(v);
+        for (int v : io::read_vertex_indices(o.free_cones_file, n, numbering.base()))
+            s.free_cones.push_back(numbering.from_file(v + numbering.base(), o.free_cones_file));
     if (o.angle_lower) s.angle_lower = *o.angle_lower;
     if (o.angle_upper) s.angle_upper = *o.angle_upper;
     s.allow_cones = o.allow_cones;
@@ -52,40 +53,60 @@ problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometr
     return s;
 }
 
-void print_summary(const RunOptions& o, const fem::SurfaceMesh& mesh, const fem::Topology& top,
+void print_summary(std::FILE* out, const RunOptions& o, const fem::SurfaceMesh& mesh, const fem::Topology& top,
                    const problems::ConeResult& r, double seconds) {
     const auto& c = r.solve.certificate;
     const double pi = std::numbers::pi;
-    std::printf("madcones: %s\n", o.input.c_str());
-    std::printf("  mesh        %d vertices, %d triangles, χ = %d, genus %d, %zu boundary loop(s)\n", mesh.num_vertices(),
+    std::fprintf(out, "madcones: %s\n", o.input.c_str());
+    std::fprintf(out, "  mesh        %d vertices, %d triangles, χ = %d, genus %d, %zu boundary loop(s)\n", mesh.num_vertices(),
                 mesh.num_triangles(), top.euler_characteristic(), top.genus(), top.boundary_loops().size());
-    std::printf("  problem     variant %s, λ = %g (unit-area mesh), backend %s\n", r.variant.c_str(), r.lambda,
+    std::fprintf(out, "  problem     variant %s, λ = %g (unit-area mesh), backend %s\n", r.variant.c_str(), r.lambda,
                 r.solve.backend.c_str());
-    std::printf("  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",
+    std::fprintf(out, "  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",
                 r.solve.converged ? "converged" : "NOT CONVERGED", r.solve.linear_solves, r.solve.seconds,
                 r.solve.solve_seconds);
-    std::printf("  optimality  objective %.10g, duality gap %.2e (relative %.1e), KKT residual %.1e\n", c.primal, c.gap,
+    std::fprintf(out, "  optimality  objective %.10g, duality gap %.2e (relative %.1e), KKT residual %.1e\n", c.primal, c.gap,
                 c.relative_gap(), c.kkt_residual());
-    std::printf("  optimum     %zu cones, total angle %.5gπ, energy %.10g\n", r.raw.cones.size(), r.raw.total_angle / pi,
+    auto angles = [pi](const problems::ConeConfiguration& k) {
+        char buf[96];
+        std::snprintf(buf, sizeof buf, "angle sum %.5gπ, Σ|angle| %.5gπ", k.signed_angle / pi, k.absolute_angle / pi);
+        return std::string(buf);
+    };
+    std::fprintf(out, "  optimum     %s, %s, energy %.10g\n", plural(r.raw.cones.size(), "cone").c_str(), angles(r.raw).c_str(),
                 r.raw.energy);
-    std::printf("  merged      %zu cones (%zu clusters), total angle %.5gπ, energy %.10g\n", r.merged.cones.size(),
-                r.clusters.size(), r.merged.total_angle / pi, r.merged.energy);
+    size_t several = 0, merged = 0;
+    for (const auto& cl : r.clusters)
+        if (cl.members.size() > 1) ++several, merged += cl.merge;
+    std::fprintf(out, "  merged      %s (%zu of %s merged), %s, energy %.10g\n", plural(r.merged.cones.size(), "cone").c_str(),
+                merged, plural(several, "cluster").c_str(), angles(r.merged).c_str(), r.merged.energy);
     if (r.reoptimized)
-        std::printf("  final       %zu cones re-optimised on the merged support, total angle %.5gπ, energy %.10g\n",
-                    r.reoptimized->cones.size(), r.reoptimized->total_angle / pi, r.reoptimized->energy);
+        std::fprintf(out, "  final       %s re-optimised on the merged support, %s, energy %.10g\n",
+                    plural(r.reoptimized->cones.size(), "cone").c_str(), angles(*r.reoptimized).c_str(), r.reoptimized->energy);
     else
-        std::printf("  final       merged cones (re-optimisation: %s)\n", r.reoptimization_note.c_str());
-    std::printf("  time        %.3f s in all\n", seconds);
+        std::fprintf(out, "  final       the merged cones (re-optimisation: %s)\n", r.reoptimization_note.c_str());
+    std::fprintf(out, "  time        %.3f s in all\n", seconds);
 }
 
-void print_budget_summary(const problems::BudgetResult& b) {
+// A final cone of angle defect ≥ 2π has no positive cone angle: no flattening realises it.
+// Merging never creates one (cone_merging.hpp); the convex optimum itself may (a sphere
+// with one free cone puts all of 4π there), so say so rather than hand it on silently.
+void warn_unusable_cones(const problems::ConeResult& r, const io::VertexNumbering& numbering) {
+    const double pi = std::numbers::pi;
+    for (const auto& c : problems::unusable_cones(r.final_configuration().cones))
+        std::fprintf(stderr,
+                     "madcones: warning: final cone at vertex %d has angle defect %.5gπ ≥ 2π (cone angle %.5gπ ≤ 0), which no "
+                     "flattening realises; bound it with --angle-bounds LO,HI (HI < 2π)\n",
+                     numbering.to_file(c.vertex), c.angle / pi, 2 - c.angle / pi);
+}
+
+void print_budget_summary(std::FILE* out, const problems::BudgetResult& b) {
     const bool rms = b.kind == problems::BudgetOptions::Kind::max_rms_u;
     char what[64];
     if (rms)
         std::snprintf(what, sizeof what, "RMS u ≤ %g", b.bound);
     else
         std::snprintf(what, sizeof what, "at most %d cones", static_cast<int>(b.bound));
-    std::printf("  budget      %s: %zu final cones, RMS u %.4f — %s\n", what, b.result.final_configuration().cones.size(),
+    std::fprintf(out, "  budget      %s: %zu final cones, RMS u %.4f — %s\n", what, b.result.final_configuration().cones.size(),
                 b.final_rms_u, b.met ? "met" : "NOT MET");
     int warm = 0;
     double worst_gap = 0;
@@ -93,9 +114,9 @@ void print_budget_summary(const problems::BudgetResult& b) {
         warm += c.warm;
         worst_gap = std::max(worst_gap, std::abs(c.relative_gap));
     }
-    std::printf("  search      %zu candidates (%d warm-started), %zu greedy steps, worst relative duality gap %.1e, %.3f s\n",
+    std::fprintf(out, "  search      %zu candidates (%d warm-started), %zu greedy steps, worst relative duality gap %.1e, %.3f s\n",
                 b.path.size(), warm, b.greedy.size(), worst_gap, b.seconds);
-    std::printf("  winner      %s\n", b.reason.c_str());
+    std::fprintf(out, "  winner      %s\n", b.reason.c_str());
 }
 
 void print_candidate(const problems::BudgetCandidate& c) {
@@ -125,7 +146,7 @@ std::string json_budget(const problems::BudgetResult& b) {
             .add("final_cones", c.final_cones)
             .add("energy", c.energy)
             .add("rms_u", c.rms_u)
-            .add("total_angle_over_pi", c.total_angle / std::numbers::pi)
+            .add("abs_angle_sum_over_pi", c.absolute_angle / std::numbers::pi)
             .add("duality_gap", c.duality_gap)
             .add("relative_duality_gap", c.relative_gap)
             .add("converged", c.converged)
@@ -140,10 +161,19 @@ std::string json_budget(const problems::BudgetResult& b) {
 
 std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProblem& problem, const problems::ConeResult& r,
                          double seconds, const std::vector<std::filesystem::path>& files,
-                         const problems::BudgetResult* budget) {
+                         const problems::BudgetResult* budget, const io::VertexNumbering& numbering) {
     const auto& c = r.solve.certificate;
     const double pi = std::numbers::pi;
     const auto& fin = r.final_configuration();
+    int clusters = 0, merged_clusters = 0;  // of several raw cones
+    for (const auto& cl : r.clusters)
+        if (cl.members.size() > 1) ++clusters, merged_clusters += cl.merge;
+    std::string cones = "[";
+    for (size_t k = 0; k < fin.cones.size(); ++k) {
+        JsonObject c;
+        c.add("vertex", numbering.to_file(fin.cones[k].vertex)).add("angle", fin.cones[k].angle);
+        cones += (k ? ", " : "") + c.str();
+    }
     JsonObject j;
     j.add("vertices", mesh.num_vertices())
         .add("faces", mesh.num_triangles())
@@ -151,7 +181,8 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
         .add("lambda", r.lambda)
         .add("objective", c.primal)
         .add("energy", r.raw.energy)
-        .add("total_angle_over_pi", r.raw.total_angle / pi)
+        .add("angle_sum_over_pi", r.raw.signed_angle / pi)
+        .add("abs_angle_sum_over_pi", r.raw.absolute_angle / pi)
         .add("cones", static_cast<int>(r.raw.cones.size()))
         .add("duality_gap", c.gap)
         .add("relative_duality_gap", c.relative_gap())
@@ -162,11 +193,13 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
         .add("schedule_extensions", r.solve.schedule_extensions)
         .add("converged", r.solve.converged)
         .add("backend", r.solve.backend)
-        .add("clusters", static_cast<int>(r.clusters.size()))
+        .add("clusters", clusters)
+        .add("clusters_merged", merged_clusters)
         .add("energy_merged", r.merged.energy)
         .add("cones_final", static_cast<int>(fin.cones.size()))
         .add("energy_final", fin.energy)
-        .add("total_angle_final_over_pi", fin.total_angle / pi)
+        .add("angle_sum_final_over_pi", fin.signed_angle / pi)
+        .add("abs_angle_sum_final_over_pi", fin.absolute_angle / pi)
         .add("reoptimized", r.reoptimized.has_value())
         .add("rms_u_final", problems::rms_log_scale(problem, fin.fields))
         .add("solve_seconds", r.solve.seconds)
@@ -188,6 +221,7 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
             .add("budget_reason", b.reason)
             .raw("budget_path", json_budget(b));
     }
+    j.add("index_base", numbering.base()).add("mesh_renumbered", numbering.renumbered()).raw("final_cones", cones + "]");
     std::string list = "[";
     for (size_t k = 0; k < files.size(); ++k) {
         if (k) list += ", ";
@@ -206,18 +240,21 @@ int run(const RunOptions& o) {
     io::MeshReadReport report;
     fem::SurfaceMesh mesh = io::read_mesh(o.input, &report);
     for (const auto& w : report.warnings) std::cerr << "madcones: warning: " << w << "\n";
+    const io::VertexNumbering numbering(report, o.one_based ? 1 : 0);
     const fem::SurfaceMesh original = mesh;
     const double scale = fem::normalize_to_unit_area(mesh);
     fem::Topology top(mesh.triangles, mesh.num_vertices());
     fem::MeshGeometry geo(mesh, top);
 
-    auto problem = problems::make_cone_problem(o.variant, geo, settings_from(o, geo));
+    auto problem = problems::make_cone_problem(o.variant, geo, settings_from(o, geo, numbering));
     const std::string backend_name = control::resolve_backend(o.backend, problem->control_problem());
     auto backend = control::make_backend(backend_name);
     problems::ConeSolveOptions opt;
     opt.solver.gammas = o.stage2_only ? std::vector<double>{} : control::SolverOptions::geometric_schedule(o.steps);
     opt.solver.intermediate_tolerance = o.intermediate_tolerance;
     opt.cone_tolerance = o.cone_tolerance;
+    opt.merge.radius = o.merge_radius;
+    opt.merge.energy_tolerance = o.merge_energy_tolerance;
     opt.reoptimize = o.reoptimize;
     if (!o.quiet) {
         std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, %s %g, backend %s\n", o.input.c_str(),
@@ -232,7 +269,7 @@ int run(const RunOptions& o) {
     if (budget_mode) {
         // Per-candidate lines instead of per-Newton-step ones: a budget run makes dozens of solves.
         opt.solver.monitor = nullptr;
-        const problems::ConeSettings base = settings_from(o, geo);
+        const problems::ConeSettings base = settings_from(o, geo, numbering);
         problems::BudgetCallbacks cb;
         cb.make_problem = [&](double lambda) {
             problems::ConeSettings s = base;
@@ -275,17 +312,24 @@ int run(const RunOptions& o) {
     const problems::ConeProblem& used = budget_mode ? *budget.problem : *problem;
     const problems::BudgetResult* budget_ptr = budget_mode ? &budget : nullptr;
 
+    warn_unusable_cones(result, numbering);
+
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty()) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        ResultFilesInput in{o, original, mesh, scale, top, used, result, so_far, budget_ptr};
+        ResultFilesInput in{o, original, mesh, scale, top, used, result, so_far, numbering, budget_ptr};
         files = write_result_files(in);
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    print_summary(o, original, top, result, seconds);
-    if (budget_mode) print_budget_summary(budget);
-    for (const auto& f : files) std::printf("  wrote       %s\n", f.c_str());
-    if (o.json) std::printf("%s\n", json_summary(original, used, result, seconds, files, budget_ptr).c_str());
+    // With --json, stdout carries the JSON document alone (pipeable); the summary goes to
+    // stderr, or nowhere with --quiet.
+    std::FILE* summary = o.json ? (o.quiet ? nullptr : stderr) : stdout;
+    if (summary) {
+        print_summary(summary, o, original, top, result, seconds);
+        if (budget_mode) print_budget_summary(summary, budget);
+        for (const auto& f : files) std::fprintf(summary, "  wrote       %s\n", f.c_str());
+    }
+    if (o.json) std::printf("%s\n", json_summary(original, used, result, seconds, files, budget_ptr, numbering).c_str());
     if (!result.solve.converged) return 3;
     return budget_mode && !budget.met ? 4 : 0;
 }

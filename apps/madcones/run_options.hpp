@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "problems/cones/cone_merging.hpp"
+
 namespace madcones::app {
 
 struct RunOptions {
@@ -34,6 +36,8 @@ struct RunOptions {
     double intermediate_tolerance = 1e-3;  // control::SolverOptions::intermediate_tolerance
     bool multires = false; int multires_levels = 4;  // coarse-to-fine warm start (doc/multires.md)
     double cone_tolerance = 1e-12;
+    double merge_radius = problems::MergeOptions{}.radius;
+    double merge_energy_tolerance = problems::MergeOptions{}.energy_tolerance;
     bool reoptimize = true;
     bool allow_cones = true;
     std::string cone_weight_file, distortion_weight_file, no_cone_file, no_distortion_file, free_cones_file;

@@ -26,8 +26,10 @@ void ControlProblem::check() const {
         if ((A * *kernel).cwiseAbs().maxCoeff() > 1e-9 * scale * kernel->cwiseAbs().maxCoeff())
             throw std::invalid_argument("control problem: A z ≠ 0 for the declared kernel vector");
         const auto [lo, hi] = kernel_balance_range();
-        const double target = kernel->dot(f);
-        if (target < lo - 1e-12 * std::abs(target) || target > hi + 1e-12 * std::abs(target))
+        // zᵀf is a sum of terms of both signs that may cancel (Gauss–Bonnet on a torus: 2πχ = 0
+        // to round-off), so the tolerance is relative to the terms, not to the sum.
+        const double target = kernel->dot(f), tol = 1e-10 * kernel->cwiseAbs().dot(f.cwiseAbs());
+        if (target < lo - tol || target > hi + tol)
             throw std::invalid_argument("control problem is infeasible: zᵀμ must equal zᵀf = " + std::to_string(target) +
                                         " but the regularizer allows only [" + std::to_string(lo) + ", " +
                                         std::to_string(hi) + "]");

@@ -19,8 +19,11 @@ std::vector<double> SolverOptions::geometric_schedule(int steps) {
 namespace {
 
 using Clock = std::chrono::steady_clock;
-// Stage II residual (relative to ‖f‖∞) below which an unchanged active set counts as converged.
+// Stage II residual below which an unchanged active set counts as converged, relative to the
+// scale of each residual block (NewtonLoop::relative_residual).
 constexpr double kStage2Acceptance = 1e-8;
+// Smallest γ of Stage I relative to the size of Bᵀφ (ContinuationDriver::resolvable).
+constexpr double kGammaResolution = 1e-12;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
 struct Iterate {
@@ -45,7 +48,7 @@ public:
     NewtonLoop(const ControlProblem& p, LinearSolverBackend& backend, const SolverOptions& opt, SolveResult& result,
                Clock::time_point t0)
         : p_(p), R_(*p.regularizer), backend_(backend), opt_(opt), result_(result), t0_(t0), target_(p.target()),
-          g_(p.f - p.A * target_), W_pinv_(p.W_pseudo_inverse()) {
+          g_(p.f - p.A * target_), W_pinv_(p.W_pseudo_inverse()), abs_At_(SparseMatrix(p.A.transpose()).cwiseAbs()) {
         scale_ = std::max(p.f.lpNorm<Eigen::Infinity>(), (p.W.cwiseProduct(target_)).lpNorm<Eigen::Infinity>());
         if (!(scale_ > 0)) scale_ = 1.0;
     }
@@ -148,8 +151,8 @@ public:
             // instead of 26 of 81, nefertiti 108 solves instead of 90).
             const bool close_enough = intermediate && it >= 2 && last_full_step &&
                                       res <= opt_.intermediate_tolerance * next_gamma_jump(x, gamma);
-            const bool solved =
-                res <= opt_.tolerance * scale_ || (unchanged && (stage == 1 || res <= kStage2Acceptance * scale_));
+            const double rel = relative_residual(rec, x);
+            const bool solved = rel <= opt_.tolerance || (unchanged && (stage == 1 || rel <= kStage2Acceptance));
             const bool converged = solved || close_enough;
             rec.left_early = converged && !solved;
             previous_ = active;
@@ -177,6 +180,16 @@ public:
     }
 
 private:
+    // The residual blocks of iterate x relative to what round-off alone leaves in them: the
+    // data scale ‖f‖∞ for the state; for the adjoint the terms |A_ji φ_j| that cancel in Aᵀφ
+    // (φ ≈ λ·constant at a huge λ: cow at λ = 1e9 leaves 5e-6 where ‖f‖∞ ≈ 0.1, and would never
+    // converge against ‖f‖∞); for the control the sizes of φ and μ it compares.
+    double relative_residual(const IterationRecord& rec, const Iterate& x) const {
+        const double adjoint = std::max(scale_, (abs_At_ * x.phi.cwiseAbs()).lpNorm<Eigen::Infinity>());
+        const double control = std::max({scale_, x.phi.lpNorm<Eigen::Infinity>(), x.mu.lpNorm<Eigen::Infinity>()});
+        return std::max({rec.r_state / scale_, rec.r_adjoint / adjoint, rec.r_control / control});
+    }
+
     // The state residual that moving the iterate to γ/10 creates (the warm start of
     // ContinuationDriver::continue_to shifts φ by −0.9γ sμ): 0.9γ‖A W⁻¹Aᵀ(sμ)‖∞. A residual far
     // below it means further Newton steps at this γ refine what the next γ changes anyway.
@@ -272,6 +285,7 @@ private:
     SolveResult& result_;
     Clock::time_point t0_;
     Vector target_, g_, W_pinv_;
+    SparseMatrix abs_At_;  // |Aᵀ| entrywise
     double scale_ = 1.0;
 };
 
@@ -293,6 +307,7 @@ public:
         double step = INFINITY;  // adaptive step in decades; kept across the schedule's intervals
         for (double gamma : options_.gammas) {
             if (!(gamma > 0)) throw std::invalid_argument("solve: every γ in the schedule must be positive");
+            if (!resolvable(gamma)) break;
             const bool intermediate = gamma != options_.gammas.back();
             if (last_gamma_ == 0.0 || gamma >= last_gamma_ || options_.gamma_attempt_iterations <= 0) {
                 converged = continue_to(gamma, {.max_iterations = options_.max_iterations, .intermediate = intermediate}) &&
@@ -352,7 +367,7 @@ public:
             const double stage1_gamma = previous_gamma_;
             const int cap = extensions > 0 ? options_.stage2_attempt_iterations : options_.max_iterations;
             if (continue_to(0.0, {.max_iterations = cap, .stop_on_cycle = extensions > 0})) return true;
-            if (extensions == 0) return false;
+            if (extensions == 0 || !resolvable(last_gamma_ / 10.0)) return false;
             x_ = stage1_end;
             previous_gamma_ = stage1_gamma;
             last_gamma_ /= 10.0;
@@ -362,6 +377,16 @@ public:
     }
 
 private:
+    // In Stage I the control is μ = prox(φ/γ), a difference of numbers of size |Bᵀφ| (≈ λ at
+    // the optimum) divided by γ: below γ ≈ 1e-12 |Bᵀφ| round-off leaves fewer than four digits
+    // of μ and Newton's method wanders (cow at λ = 1e9: 100 iterations at every γ below 1e-6).
+    // Such γ are skipped; Stage II, which has no 1/γ, finishes from the last resolvable one.
+    // With |φ| ≤ 1 (every λ ≤ 1 on the unit-area mesh) the default schedule is unaffected.
+    bool resolvable(double gamma) const {
+        const double size = problem_.apply_Bt(x_.phi).lpNorm<Eigen::Infinity>();
+        return gamma >= kGammaResolution * std::max(1.0, size);
+    }
+
     bool continue_to(double gamma, const AttemptLimits& limits) {
         // Warm start that keeps μ: φ ∈ ∂R(μ) + γ_old μ implies φ + (γ − γ_old) μ ∈ ∂R(μ) + γ μ,
         // so μ = prox_{R/γ}(φ/γ) is unchanged. (Recomputing μ from the old φ instead would

@@ -1,15 +1,42 @@
 #include "control/state_solve.hpp"
 
-#include <Eigen/CholmodSupport>
-#include <Eigen/SparseLU>
 #include <cmath>
 #include <stdexcept>
 
 namespace madcones::control {
 
-Vector solve_state(const ControlProblem& p, const Vector& mu) {
-    Vector rhs = p.f - p.apply_B(mu);
+namespace {
+// Ground index 0 of a singular A: for a balanced right-hand side its equation is implied by
+// the others, so replacing its row and column by the identity leaves the solution unchanged.
+constexpr int kGround = 0;
+}  // namespace
+
+StateSolver::StateSolver(const ControlProblem& p) : problem_(p) {
     SparseMatrix A = p.A;
+    if (p.kernel)
+        for (int c = 0; c < A.outerSize(); ++c)
+            for (SparseMatrix::InnerIterator it(A, c); it; ++it)
+                if (it.row() == kGround || it.col() == kGround) it.valueRef() = (it.row() == it.col()) ? 1.0 : 0.0;
+    // A symmetric positive definite A (every cone problem, grounded) goes to CHOLMOD's
+    // supernodal Cholesky, about ten times faster than a general sparse LU on these meshes;
+    // anything else (or a failed Cholesky: A indefinite) to the LU.
+    const bool symmetric = (A - SparseMatrix(A.transpose())).cwiseAbs().sum() <= 1e-14 * A.cwiseAbs().sum();
+    if (symmetric) {
+        cholesky_ = std::make_unique<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>>(A);
+        if (cholesky_->info() != Eigen::Success) cholesky_.reset();
+    }
+    grounded_ = std::move(A);
+    if (!cholesky_) factorize_lu();
+}
+
+void StateSolver::factorize_lu() const {
+    lu_ = std::make_unique<Eigen::SparseLU<SparseMatrix>>(grounded_);
+    if (lu_->info() != Eigen::Success) throw std::runtime_error("solve_state: state operator is singular");
+}
+
+Vector StateSolver::solve(const Vector& mu) const {
+    const ControlProblem& p = problem_;
+    Vector rhs = p.f - p.apply_B(mu);
     if (p.kernel) {
         const Vector& z = *p.kernel;
         // Relative to the data, not to f − μ itself, which vanishes where the control cancels
@@ -19,31 +46,20 @@ Vector solve_state(const ControlProblem& p, const Vector& mu) {
         if (std::abs(imbalance) > 1e-9 * scale)
             throw std::invalid_argument("solve_state: the control does not balance the kernel (zᵀ(f − μ) = " +
                                         std::to_string(imbalance) + ", relative " + std::to_string(imbalance / scale) + ")");
-        // Ground index 0: its equation is implied by the others once the rhs is balanced.
         rhs -= (imbalance / z.squaredNorm()) * z;
-        for (int c = 0; c < A.outerSize(); ++c)
-            for (SparseMatrix::InnerIterator it(A, c); it; ++it)
-                if (it.row() == 0 || it.col() == 0) it.valueRef() = (it.row() == it.col()) ? 1.0 : 0.0;
-        rhs[0] = 0.0;
+        rhs[kGround] = 0.0;
     }
     Vector u;
-    // A symmetric positive definite A (every cone problem, grounded) goes to CHOLMOD's
-    // supernodal Cholesky, about ten times faster than a general sparse LU on these meshes;
-    // anything else (or a failed Cholesky: A indefinite) to the LU.
-    const bool symmetric = (A - SparseMatrix(A.transpose())).cwiseAbs().sum() <= 1e-14 * A.cwiseAbs().sum();
-    bool solved = false;
-    if (symmetric) {
-        Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> cholesky(A);
-        if (cholesky.info() == Eigen::Success) {
-            u = cholesky.solve(rhs);
-            solved = cholesky.info() == Eigen::Success && u.allFinite();
+    if (cholesky_) {
+        u = cholesky_->solve(rhs);
+        // A grounded A that is not positive definite can pass CHOLMOD's factorisation and
+        // fail here: fall back to the LU for this and every later solve.
+        if (cholesky_->info() != Eigen::Success || !u.allFinite()) {
+            cholesky_.reset();
+            factorize_lu();
         }
     }
-    if (!solved) {
-        Eigen::SparseLU<SparseMatrix> lu(A);
-        if (lu.info() != Eigen::Success) throw std::runtime_error("solve_state: state operator is singular");
-        u = lu.solve(rhs);
-    }
+    if (!cholesky_) u = lu_->solve(rhs);
     if (p.kernel) {
         const Vector& z = *p.kernel;
         const Vector Wz = p.W.cwiseProduct(z);
@@ -51,6 +67,8 @@ Vector solve_state(const ControlProblem& p, const Vector& mu) {
     }
     return u;
 }
+
+Vector solve_state(const ControlProblem& problem, const Vector& mu) { return StateSolver(problem).solve(mu); }
 
 double tracking_energy(const ControlProblem& p, const Vector& u) {
     const Vector e = u - p.target();

@@ -18,6 +18,7 @@ add_library(io
   hdf5_file.cpp xdmf_writer.cpp msh_views.cpp
   output_set.cpp
   vertex_data.cpp
+  vertex_numbering.cpp
 )
 target_include_directories(io PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(io PUBLIC fem PRIVATE OpenMeshCore gmsh::gmsh PkgConfig::HDF5)

@@ -21,6 +21,8 @@ struct Work {
     std::vector<Point> vertices;
     fem::Triangles triangles;
     std::vector<long long> vertex_label, face_label;
+    std::vector<int> input_vertex;  // 0-based position in the file of each current vertex
+    std::vector<int> current;       // current index of each vertex of the file (−1: removed)
     std::string vertex_noun, face_noun;
 
     int num_vertices() const { return static_cast<int>(vertices.size()); }
@@ -84,20 +86,28 @@ Work make_work(RawMesh&& raw) {
     w.face_label.resize(m);
     for (int v = 0; v < n; ++v) w.vertex_label[v] = v < static_cast<int>(raw.vertex_label.size()) ? raw.vertex_label[v] : v + raw.index_base;
     for (int t = 0; t < m; ++t) w.face_label[t] = t < static_cast<int>(raw.face_label.size()) ? raw.face_label[t] : t + raw.index_base;
+    w.input_vertex.resize(n);
+    std::iota(w.input_vertex.begin(), w.input_vertex.end(), 0);
+    w.current = w.input_vertex;
     return w;
 }
 
 // Renumbers vertex v to new_index[v] (-1: dropped; several vertices may share one new
 // index when merging). New indices must first appear in increasing order of v, so the
-// first vertex mapped to each new index supplies its position and label.
+// first vertex mapped to each new index supplies its position, label and place in the file.
 void compact_vertices(Work& w, const std::vector<int>& new_index) {
     std::vector<Point> vertices;
     std::vector<long long> labels;
+    std::vector<int> input_vertex;
     for (int v = 0; v < w.num_vertices(); ++v)
         if (new_index[v] == static_cast<int>(vertices.size())) {
             vertices.push_back(w.vertices[v]);
             labels.push_back(w.vertex_label[v]);
+            input_vertex.push_back(w.input_vertex[v]);
         }
+    for (int& c : w.current)
+        if (c >= 0) c = new_index[c];
+    w.input_vertex = std::move(input_vertex);
     for (int t = 0; t < w.num_triangles(); ++t)
         for (int c = 0; c < 3; ++c) w.triangles(t, c) = new_index[w.triangles(t, c)];
     w.vertices = std::move(vertices);
@@ -182,7 +192,7 @@ void remove_unreferenced(Work& w, const std::string& source, MeshReadReport& rep
         else if (listed++ < 3) examples += (listed > 1 ? ", " : "") + w.vertex(v);
     }
     if (unused > 3) examples += ", ...";
-    report.warnings.push_back(source + ": removed " + std::to_string(unused) + " unreferenced vertices (" + examples + ")");
+    report.warnings.push_back(source + ": removed " + std::to_string(unused) + (unused == 1 ? " unreferenced vertex (" : " unreferenced vertices (") + examples + ")");
     compact_vertices(w, new_index);
 }
 
@@ -222,7 +232,7 @@ void merge_identical_positions(Work& w, const std::string& source, MeshReadRepor
     for (int v = 0; v < w.num_vertices(); ++v) new_index[v] = new_index[rep[v]];
     compact_vertices(candidate, new_index);
 
-    const std::string what = std::to_string(merged) + " vertices at the same position as another vertex (e.g. " +
+    const std::string what = std::to_string(merged) + (merged == 1 ? " vertex" : " vertices") + " at the same position as another vertex (e.g. " +
                              w.vertex(example) + " and " + w.vertex(rep[example]) + ")";
     const auto merged_problem = structural_problem(candidate);
     if (!merged_problem) {
@@ -294,6 +304,8 @@ fem::SurfaceMesh validate_mesh(RawMesh raw, const std::string& source, MeshReadR
     merge_identical_positions(w, source, report);
     if (auto problem = structural_problem(w)) throw MeshInputError(source, *problem);
     check_areas(w, source);
+    report.input_vertex = w.input_vertex;
+    report.solved_vertex = w.current;
     return to_surface_mesh(w);
 }
 

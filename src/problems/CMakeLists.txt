@@ -6,6 +6,7 @@ add_library(problems
   cones/dirichlet.cpp
   cones/free_boundary.cpp
   cones/cone_extraction.cpp
+  cones/cone_merging.cpp
   cones/cone_solver.cpp
   cones/variant_factory.cpp
   cones/feature_size.cpp

@@ -26,14 +26,14 @@ def check_budget(f, n):
         check(a in b.attrs, "budget attribute " + a)
     p = b["path"][...]
     check(list(p.dtype.names) == ["origin", "lambda", "raw_cones", "final_cones", "energy", "rms_u", "raw_rms_u",
-                                  "total_angle_over_pi", "objective", "duality_gap", "relative_duality_gap",
+                                  "abs_angle_sum_over_pi", "objective", "duality_gap", "relative_duality_gap",
                                   "converged", "warm_start", "linear_solves", "seconds", "meets_budget"],
           "budget path columns")
     check(len(p) > 0 and 0 <= b.attrs["winner"] < len(p), "budget winner indexes the path")
     check(np.all(np.abs(p["relative_duality_gap"]) <= 1e-9), "every candidate certified")
     g = b["greedy"][...]
     check(list(g.dtype.names) == ["start_candidate", "start_raw", "removed", "removed_vertex", "removed_angle", "cones",
-                                  "energy", "rms_u", "total_angle_over_pi", "accepted", "seconds"],
+                                  "energy", "rms_u", "abs_angle_sum_over_pi", "accepted", "seconds"],
           "budget greedy columns")
     final = f["/cones/final"][...]
     check(b.attrs["final_cones"] == len(final), "budget final cones = /cones/final")
@@ -86,7 +86,8 @@ def main(h5_path, xdmf_path):
     check(np.array_equal(ls, -u), "log scale factor = -u_paper")
     for t in ["raw", "merged", "final"]:
         c = f["/cones/" + t][...]
-        check(c.dtype.names == ("vertex", "angle"), "cone table %s fields" % t)
+        check(c.dtype.names == ("vertex", "angle", "file_vertex"), "cone table %s fields" % t)
+        check(np.array_equal(f["/mesh/file_vertex"][...][c["vertex"]], c["file_vertex"]), "cone table %s file_vertex" % t)
         check(f["/cones/" + t].attrs["count"] == len(c), "cone table %s count" % t)
         check(len(c) == 0 or (c["vertex"].min() >= 0 and c["vertex"].max() < n), "cone vertices in range (%s)" % t)
     raw = f["/cones/raw"][...]
@@ -94,7 +95,20 @@ def main(h5_path, xdmf_path):
     check(np.allclose(mu[raw["vertex"]], raw["angle"], rtol=0, atol=0), "raw cones = nonzero mu")
     members, offsets = f["/cones/clusters/members"][...], f["/cones/clusters/offsets"][...]
     check(offsets[0] == 0 and offsets[-1] == len(members), "cluster offsets")
-    check(len(offsets) - 1 == len(f["/cones/merged"][...]), "one merged cone per cluster")
+    merged_flag = f["/cones/clusters/merged"][...]
+    for name in ["merged_vertex", "merged_angle", "radius"]:
+        check(len(f["/cones/clusters/" + name][...]) == len(offsets) - 1, "one %s per cluster" % name)
+    sizes = np.diff(offsets)
+    expected = int(np.sum(np.where(merged_flag == 1, 1, sizes)))
+    check(expected == len(f["/cones/merged"][...]), "one merged cone per merged cluster, every member of the others")
+    raw = f["/cones/raw"][...]
+    check(sorted(members.tolist()) == sorted(raw["vertex"].tolist()), "clusters partition the raw cones")
+    for t in ["raw", "merged", "final"]:
+        a = f["/cones/" + t][...]["angle"]
+        attrs = f["/cones/" + t].attrs
+        check(abs(attrs["angle_sum_over_pi"] - a.sum() / np.pi) <= 1e-9 * max(1.0, abs(a).sum()), t + " angle sum")
+        check(abs(attrs["abs_angle_sum_over_pi"] - np.abs(a).sum() / np.pi) <= 1e-9 * max(1.0, abs(a).sum()),
+              t + " |angle| sum")
     for a in ["objective", "optimum", "merged", "final"]:
         check(a in f["/energies"].attrs, "energy " + a)
     cert = f["/certificate"].attrs

@@ -32,9 +32,9 @@ TEST_CASE("max-rms-u run: summary, JSON budget fields, /budget group and the tra
     REQUIRE(r.status == 0);
     // One progress line per candidate on stderr, the winner and its reason in the summary.
     CHECK(r.err.find("  budget  path") != std::string::npos);
-    CHECK(r.out.find("  budget      RMS u ≤ 0.3") != std::string::npos);
-    CHECK(r.out.find("  winner      ") != std::string::npos);
-    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    CHECK(r.err.find("  budget      RMS u ≤ 0.3") != std::string::npos);  // the summary: stderr with --json
+    CHECK(r.err.find("  winner      ") != std::string::npos);
+    const auto& last = r.out;  // with --json, stdout is the JSON document alone
     CHECK(last.find("\"budget_kind\": \"max_rms_u\"") != std::string::npos);
     CHECK(last.find("\"budget_met\": true") != std::string::npos);
     CHECK(json_number(last, "budget_rms_u") <= 0.3);
@@ -59,7 +59,7 @@ TEST_CASE("cones run: at most N final cones, quiet means no progress lines", "[a
     INFO(r.err);
     REQUIRE(r.status == 0);
     CHECK(r.err.empty());
-    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    const auto& last = r.out;  // with --json, stdout is the JSON document alone
     CHECK(json_number(last, "budget_final_cones") <= 5);
     CHECK(last.find("\"budget_kind\": \"max_cones\"") != std::string::npos);
 }
@@ -70,7 +70,7 @@ TEST_CASE("reweighted rounds appear in the budget path and --budget-no-reweight 
     INFO(with.err << without.err);
     REQUIRE(with.status == 0);
     REQUIRE(without.status == 0);
-    const auto lw = with.out.substr(with.out.rfind("\n{") + 1), ln = without.out.substr(without.out.rfind("\n{") + 1);
+    const auto &lw = with.out, &ln = without.out;
     CHECK(lw.find("\"origin\": \"reweighted\"") != std::string::npos);
     CHECK(ln.find("\"origin\": \"reweighted\"") == std::string::npos);
     // Reweighting only adds greedy starts: never more cones than without it.
@@ -85,7 +85,7 @@ TEST_CASE("exchange moves show in the greedy's progress and --budget-exchange-pa
     REQUIRE(without.status == 0);
     CHECK(with.err.find("exchange moves") != std::string::npos);
     CHECK(without.err.find("exchange moves") == std::string::npos);
-    const auto lw = with.out.substr(with.out.rfind("\n{") + 1), ln = without.out.substr(without.out.rfind("\n{") + 1);
+    const auto &lw = with.out, &ln = without.out;
     // Moves are kept only where they lower the energy: never more cones, and at the same count
     // never a higher RMS u.
     const double cw = json_number(lw, "budget_final_cones"), cn = json_number(ln, "budget_final_cones");
@@ -101,7 +101,7 @@ TEST_CASE("an unmet budget exits 4 and still writes the closest candidate, flagg
     const Run r = run(mesh("mushroom.off") + " --max-rms-u 1e-4 --output " + prefix + " --json -q --no-pictures");
     INFO(r.err);
     CHECK(r.status == 4);
-    const auto last = r.out.substr(r.out.rfind("\n{") + 1);
+    const auto& last = r.out;  // with --json, stdout is the JSON document alone
     CHECK(last.find("\"budget_met\": false") != std::string::npos);
     CHECK(last.find("budget NOT met") != std::string::npos);
     CHECK(json_number(last, "budget_rms_u") > 1e-4);

@@ -54,10 +54,10 @@ TEST_CASE("main job writes every result file and a JSON summary", "[app]") {
     for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
     CHECK(files == 6);
     // Last line of stdout is one JSON object with the documented keys.
-    const auto last = r.out.substr(r.out.rfind('{'));
-    for (const char* key : {"vertices", "faces", "variant", "lambda", "objective", "energy", "total_angle_over_pi", "cones",
+    const auto& last = r.out;  // with --json, stdout is the JSON document alone
+    for (const char* key : {"vertices", "faces", "variant", "lambda", "objective", "energy", "abs_angle_sum_over_pi", "cones",
                             "duality_gap", "kkt_residual", "linear_solves", "inexact_gammas", "seconds", "cones_final", "energy_final",
-                            "total_angle_final_over_pi"})
+                            "abs_angle_sum_final_over_pi"})
         CHECK(last.find(std::string("\"") + key + "\":") != std::string::npos);
     CHECK(last.find("\"variant\": \"dirichlet\"") != std::string::npos);
     // h5py reads every documented dataset; the XDMF names existing datasets with the right shapes.
@@ -101,7 +101,7 @@ TEST_CASE("the no-distortion mask is solved with the unreduced backend, chosen a
     const Run r = run(mesh("lion-head.off") + " --no-distortion-mask " + mask.string() + " --json -q");
     INFO(r.err);
     REQUIRE(r.status == 0);
-    const auto last = r.out.substr(r.out.rfind('{'));
+    const auto& last = r.out;  // with --json, stdout is the JSON document alone
     CHECK(last.find("\"backend\": \"eigen\"") != std::string::npos);
     // An explicit reduced backend is refused with the reason.
     const fs::path out = dir / "out";

@@ -48,6 +48,10 @@ TEST_CASE("unreferenced vertices are removed with a warning", "[io]") {
         // The remaining vertices keep their order and positions.
         CHECK(mesh.positions(2, 0) == 0.0);
         CHECK(mesh.positions(2, 1) == 1.0);
+        // The numbering back to the file: file vertices 2 and 5 are gone, the others shift.
+        CHECK(report.input_vertex == std::vector<int>{0, 1, 3, 4});
+        CHECK(report.solved_vertex == std::vector<int>{0, 1, -1, 2, 3, -1});
+        CHECK(report.renumbered());
     }
 }
 
@@ -64,7 +68,11 @@ TEST_CASE("vertices at identical positions are merged with a warning", "[io]") {
         require_valid_tetrahedron(mesh);
         REQUIRE(report.warnings.size() == 1);
         INFO(report.warnings[0]);
-        CHECK(contains(report.warnings[0], ": merged 1 vertices at the same position as another vertex"));
+        CHECK(contains(report.warnings[0], ": merged 1 vertex at the same position as another vertex"));
+        // File vertex 4 became vertex 3, whose place in the file is 3 (the first of the two).
+        CHECK(report.input_vertex == std::vector<int>{0, 1, 2, 3});
+        CHECK(report.solved_vertex == std::vector<int>{0, 1, 2, 3, 3});
+        CHECK(report.renumbered());
     }
 }
 
@@ -96,7 +104,7 @@ TEST_CASE("merging is refused when it would create a defect", "[io]") {
     const std::string message = read_error(dir / "touching.off");
     INFO(message);
     CHECK(contains(message, "non-manifold vertex"));
-    CHECK(contains(message, "after merging 1 vertices at the same position"));
+    CHECK(contains(message, "after merging 1 vertex at the same position"));
 
     // A wall around a unit square, cut open along one vertical seam whose bottom corners
     // coincide (vertices 0 and 4) but top corners do not. Unmerged it is a valid strip;
@@ -116,7 +124,7 @@ TEST_CASE("merging is refused when it would create a defect", "[io]") {
     CHECK(mesh.num_vertices() == 10);
     REQUIRE(report.warnings.size() == 1);
     INFO(report.warnings[0]);
-    CHECK(contains(report.warnings[0], "kept 1 vertices at the same position as another vertex (e.g. vertex 4 and vertex 0) unmerged"));
+    CHECK(contains(report.warnings[0], "kept 1 vertex at the same position as another vertex (e.g. vertex 4 and vertex 0) unmerged"));
     CHECK(contains(report.warnings[0], "non-manifold vertex"));
 }
 
@@ -130,7 +138,7 @@ TEST_CASE("without a report, repairs are printed to std::cerr", "[io]") {
     const auto mesh = read_mesh(dir / "extra.off");
     std::cerr.rdbuf(saved);
     require_valid_tetrahedron(mesh);
-    CHECK(contains(captured.str(), "warning: " + (dir / "extra.off").string() + ": removed 1 unreferenced vertices"));
+    CHECK(contains(captured.str(), "warning: " + (dir / "extra.off").string() + ": removed 1 unreferenced vertex"));
 }
 
 TEST_CASE("a valid mesh reads without warnings or output", "[io]") {

@@ -1,6 +1,7 @@
 // Cone budgets (cone_budget.hpp): the RMS log scale factor against an independent
 // computation, the budget semantics of --max-rms-u and --cones on small libcgal-demo meshes,
 // and the dense removal model against the engine it stands in for.
+#include <iomanip>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <set>
@@ -234,7 +235,9 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
             for (int k = 0; k < full - half; ++k) REQUIRE(small.add_cone(problems::SiteScreening{4, peaks}));
             CHECK(small.exchange_pass(problems::SiteScreening{4, peaks}) == model.exchange_pass(problems::SiteScreening{4, peaks}));
             CHECK(small.cone_vertices() == model.cone_vertices());
-            CHECK(small.energy() == Approx(model.energy()).epsilon(1e-10));  // block solves round differently
+            INFO("energies " << std::setprecision(17) << small.energy() << " " << model.energy());
+            // Block solves round differently (mushroom Dirichlet: 3e-15 apart at energy 2.5e-5).
+            CHECK(small.energy() == Approx(model.energy()).epsilon(1e-10).margin(1e-13));
         }
     }
 }

@@ -47,7 +47,7 @@ TEST_CASE("a sphere puts a cone at every vertex, unless one cone is free (§9)",
     // The optimum is the curvature measure itself: zero distortion, total angle 4π.
     CHECK(static_cast<int>(every.raw.cones.size()) >= n * 9 / 10);
     CHECK(every.raw.energy < 1e-6);
-    CHECK(every.raw.total_angle == Approx(4 * std::numbers::pi).margin(1e-9));
+    CHECK(every.raw.absolute_angle == Approx(4 * std::numbers::pi).margin(1e-9));
     problems::ConeSettings s;
     s.free_cones = {0};
     const auto one_free = solve(*m, s);

@@ -42,12 +42,19 @@ TEST_CASE("NOTES §4 reference objectives, energies, cone counts and total angle
         CHECK(r.objective() == Approx(row.objective).epsilon(5e-9));
         CHECK(r.raw.energy == Approx(row.energy).epsilon(5e-9));
         CHECK(static_cast<int>(r.raw.cones.size()) == row.cones);
-        CHECK(r.raw.total_angle / std::numbers::pi == Approx(row.total_over_pi).margin(5e-6));  // table has 5 decimals
+        CHECK(r.raw.absolute_angle / std::numbers::pi == Approx(row.total_over_pi).margin(5e-6));  // table has 5 decimals
         CHECK(r.solve.certificate.relative_gap() <= 1e-9);
         CHECK(r.solve.certificate.relative_gap() >= -1e-12);
         CHECK(r.solve.certificate.kkt_residual() <= 1e-10);
         // The independent implementation needed 30–49 linear solves.
         CHECK(r.solve.linear_solves <= 60);
+        // Merging and re-optimising keep the optimum's energy (cone_merging.hpp's guarantee) and
+        // never create a cone without a cone angle.
+        const problems::MergeOptions merge;
+        REQUIRE(r.reoptimized);
+        CHECK(r.merged.energy <= r.raw.energy * (1 + merge.energy_tolerance) + merge.energy_floor);
+        CHECK(r.reoptimized->energy <= r.merged.energy + 1e-12);
+        CHECK(problems::unusable_cones(r.reoptimized->cones).empty());
     }
 }
 

@@ -22,7 +22,7 @@ void check_same_optimum(const problems::ConeResult& direct, const problems::Cone
     CHECK(multi.solve.certificate.gap <= 1e-9);
     CHECK(multi.solve.certificate.kkt_residual() <= 1e-9);
     CHECK(multi.raw.cones.size() == direct.raw.cones.size());
-    CHECK(std::abs(multi.raw.total_angle - direct.raw.total_angle) <= 1e-8);
+    CHECK(std::abs(multi.raw.absolute_angle - direct.raw.absolute_angle) <= 1e-8);
     CHECK(multi.variant == direct.variant);
 }
 

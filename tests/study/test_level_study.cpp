@@ -88,7 +88,7 @@ TEST_CASE("the study file holds the levels and the summary", "[study]") {
     {
         const auto f = io::Hdf5File::open_read(path);
         CHECK(f.read_string_attribute("/", "format") == "madcones-study");
-        CHECK(f.read_int_attribute("/", "format_version") == 1);
+        CHECK(f.read_int_attribute("/", "format_version") == 2);
         CHECK(f.read_string_attribute("/", "mode") == "levels");
         CHECK(f.read_string_attribute("/", "variant") == "dirichlet");
         CHECK(f.read_int_attribute("/", "levels") == 3);

@@ -37,7 +37,7 @@ TEST_CASE("Fig. 8: the measure norm's cones are isolated vertices that agree acr
         CHECK(m.support.clusters == 8);
         CHECK(m.support.max_cluster_radius == 0.0);  // every cluster is one vertex
         CHECK(top_fraction(m.support, 8) == Approx(1.0).margin(1e-12));
-        CHECK(m.support.total_angle == Approx(4 * std::numbers::pi).epsilon(1e-10));
+        CHECK(m.support.absolute_angle == Approx(4 * std::numbers::pi).epsilon(1e-10));
         for (const auto& cone : m.record.raw_cones) CHECK(cone.angle == Approx(std::numbers::pi / 2).epsilon(1e-8));
         CHECK(m.record.energy_raw <= 1e-12);
     }

@@ -115,7 +115,7 @@ private:
         c.energy = fin.energy;
         c.rms_u = rms_log_scale(*s.problem, fin.fields);
         c.raw_rms_u = rms_log_scale(*s.problem, r.raw.fields);
-        c.total_angle = fin.total_angle;
+        c.absolute_angle = fin.absolute_angle;
         c.objective = r.solve.certificate.primal;
         c.duality_gap = r.solve.certificate.gap;
         c.relative_gap = r.solve.certificate.relative_gap();
@@ -331,7 +331,7 @@ private:
             s0.cones = static_cast<int>(support.size());
             s0.energy = re.configuration.energy;
             s0.rms_u = rms_log_scale(*st.problem, re.configuration.fields);
-            s0.total_angle = re.configuration.total_angle;
+            s0.absolute_angle = re.configuration.absolute_angle;
             s0.accepted = keep(s0.cones, s0.rms_u);
             s0.seconds = since(t0);
             s0.note = "raw support re-optimised (start)";
@@ -672,7 +672,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                     const Reoptimized re = engine(support, mu);
                     st.rms_u = rms_log_scale(problem, re.configuration.fields);
                     st.energy = re.configuration.energy;
-                    st.total_angle = re.configuration.total_angle;
+                    st.absolute_angle = re.configuration.absolute_angle;
                     st.accepted = keep(st.cones, st.rms_u);
                     st.note = "engine check";
                     record(st);
@@ -704,7 +704,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
         st.cones = static_cast<int>(out.configuration.cones.size());
         st.energy = out.configuration.energy;
         st.rms_u = out.rms_u;
-        st.total_angle = out.configuration.total_angle;
+        st.absolute_angle = out.configuration.absolute_angle;
         st.accepted = keep(st.cones, st.rms_u);
         st.note = "engine re-optimisation of the model's result";
         record(st);
@@ -766,7 +766,7 @@ GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBa
             Reoptimized re = reoptimize_on_support(problem, backend, support, control::InitialGuess{cur.state.u, cur.state.phi, mu}, solver);
             st.energy = re.configuration.energy;
             st.rms_u = rms_log_scale(problem, re.configuration.fields);
-            st.total_angle = re.configuration.total_angle;
+            st.absolute_angle = re.configuration.absolute_angle;
             st.accepted = keep(st.cones, st.rms_u);
             st.seconds = since(t0);
             if (!st.accepted && k > 1) st.note = "batch too large: one at a time from here";

@@ -104,7 +104,7 @@ struct BudgetCandidate {
     double energy = 0;       // final configuration, ½uᵀM_E u
     double rms_u = 0;        // final configuration
     double raw_rms_u = 0;    // the convex optimum's own u (λ-shrunk angles, unmerged)
-    double total_angle = 0;  // final configuration, Σ|φ|
+    double absolute_angle = 0;  // final configuration, Σ|φ|
     double objective = 0, duality_gap = 0, relative_gap = 0;
     bool converged = false, warm = false;
     int linear_solves = 0;
@@ -119,7 +119,7 @@ struct GreedyStep {
     int removed_vertex = -1;   // the weakest of them
     double removed_angle = 0;
     int cones = 0;  // after the removal
-    double energy = 0, rms_u = 0, total_angle = 0;
+    double energy = 0, rms_u = 0, absolute_angle = 0;
     bool accepted = false;  // kept (within the rule) or the step that ended the greedy run
     double seconds = 0;
     std::string note;  // why a step failed, if it did

@@ -33,7 +33,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
         energy.push_back(c.energy);
         rms_u.push_back(c.rms_u);
         raw_rms.push_back(c.raw_rms_u);
-        angle.push_back(c.total_angle / pi);
+        angle.push_back(c.absolute_angle / pi);
         obj.push_back(c.objective);
         gap.push_back(c.duality_gap);
         rgap.push_back(c.relative_gap);
@@ -50,7 +50,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
                                    {"energy", energy},
                                    {"rms_u", rms_u},
                                    {"raw_rms_u", raw_rms},
-                                   {"total_angle_over_pi", angle},
+                                   {"abs_angle_sum_over_pi", angle},
                                    {"objective", obj},
                                    {"duality_gap", gap},
                                    {"relative_duality_gap", rgap},
@@ -82,7 +82,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
         cones.push_back(s.cones);
         genergy.push_back(s.energy);
         grms.push_back(s.rms_u);
-        gangle.push_back(s.total_angle / pi);
+        gangle.push_back(s.absolute_angle / pi);
         acc.push_back(s.accepted);
         gsecs.push_back(s.seconds);
     }
@@ -94,7 +94,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
                                      {"cones", cones},
                                      {"energy", genergy},
                                      {"rms_u", grms},
-                                     {"total_angle_over_pi", gangle},
+                                     {"abs_angle_sum_over_pi", gangle},
                                      {"accepted", acc},
                                      {"seconds", gsecs}});
     f.set_attribute("/budget/greedy", "description",

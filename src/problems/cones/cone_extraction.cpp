@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <numbers>
 #include <queue>
 #include <unordered_map>
 
@@ -19,36 +20,107 @@ std::vector<Cone> extract_cones(const fem::Vector& mu, double tolerance) {
 }
 
 namespace {
+
+// Exact Fréchet means cost |cluster|² path searches; beyond this size the member nearest the
+// |φ|-weighted centroid is used (e.g. a cone at every vertex of a sphere).
 constexpr size_t kExactMeanLimit = 256;
 
-// Shortest edge-path lengths from `source` to every member, moving only through members.
-std::vector<double> distances_within(int source, const std::vector<int>& members,
-                                     const std::unordered_map<int, int>& local,
-                                     const std::vector<std::vector<int>>& ring, const fem::SurfaceMesh& mesh) {
-    std::vector<double> d(members.size(), std::numeric_limits<double>::infinity());
+// Shortest edge-path lengths from `source` to the vertices `allowed` accepts, moving only
+// through them and not beyond `limit`; the vertices reached, with their distances.
+template <class Allowed>
+std::unordered_map<int, double> distances_within(int source, const Allowed& allowed, const std::vector<std::vector<int>>& ring,
+                                                 const fem::SurfaceMesh& mesh,
+                                                 double limit = std::numeric_limits<double>::infinity()) {
+    std::unordered_map<int, double> d{{source, 0.0}};
     using Item = std::pair<double, int>;
     std::priority_queue<Item, std::vector<Item>, std::greater<>> queue;
-    d[local.at(source)] = 0.0;
     queue.push({0.0, source});
     while (!queue.empty()) {
         auto [dv, v] = queue.top();
         queue.pop();
-        if (dv > d[local.at(v)]) continue;
+        if (dv > d[v]) continue;
         for (int w : ring[v]) {
-            auto it = local.find(w);
-            if (it == local.end()) continue;
+            if (!allowed(w)) continue;
             const double nd = dv + (mesh.positions.row(v) - mesh.positions.row(w)).norm();
-            if (nd < d[it->second]) {
-                d[it->second] = nd;
+            if (nd > limit) continue;
+            auto it = d.find(w);
+            if (it == d.end() || nd < it->second) {
+                d[w] = nd;
                 queue.push({nd, w});
             }
         }
     }
     return d;
 }
+
+// The cluster's merge candidate: the member minimising Σ_j |φ_j| d(c, v_j)², and its radius.
+void place_merged_cone(ConeCluster& c, const std::vector<std::vector<int>>& ring, const fem::SurfaceMesh& mesh) {
+    double sum = 0.0;
+    for (double a : c.angles) sum += a;
+    std::unordered_map<int, int> slot;
+    for (int j = 0; j < static_cast<int>(c.members.size()); ++j) slot[c.members[j]] = j;
+    auto member = [&slot](int v) { return slot.count(v) > 0; };
+    int best = c.members.front();
+    if (c.members.size() > kExactMeanLimit) {
+        Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
+        double weight = 0.0;
+        for (size_t j = 0; j < c.members.size(); ++j) {
+            centroid += std::abs(c.angles[j]) * mesh.positions.row(c.members[j]);
+            weight += std::abs(c.angles[j]);
+        }
+        centroid /= weight;
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int v : c.members)
+            if (const double dist = (mesh.positions.row(v) - centroid).squaredNorm(); dist < nearest) nearest = dist, best = v;
+    } else {
+        double best_cost = std::numeric_limits<double>::infinity();
+        for (int candidate : c.members) {
+            const auto d = distances_within(candidate, member, ring, mesh);
+            double cost = 0.0;
+            for (const auto& [v, dv] : d) cost += std::abs(c.angles[slot[v]]) * dv * dv;
+            if (cost < best_cost) best_cost = cost, best = candidate;
+        }
+    }
+    c.merged = {best, sum};
+    c.radius = 0.0;
+    for (const auto& [v, dv] : distances_within(best, member, ring, mesh)) c.radius = std::max(c.radius, dv);
+}
+
+// Covers one edge-connected group by clusters within `radius` of a centre: the heaviest
+// member not yet covered, with every uncovered member reachable from it through uncovered
+// members within that path length. A tight group is one cluster; a wide one (a cone at every
+// vertex of a sphere) becomes many small ones.
+std::vector<ConeCluster> cover(const std::vector<Cone>& group, double radius, const std::vector<std::vector<int>>& ring,
+                               const fem::SurfaceMesh& mesh) {
+    std::vector<int> order(group.size());
+    for (size_t k = 0; k < group.size(); ++k) order[k] = static_cast<int>(k);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return std::abs(group[a].angle) > std::abs(group[b].angle); });
+    std::unordered_map<int, double> uncovered;  // vertex → angle
+    for (const Cone& c : group) uncovered[c.vertex] = c.angle;
+    auto open = [&uncovered](int v) { return uncovered.count(v) > 0; };
+    std::vector<ConeCluster> out;
+    for (int centre : order) {
+        if (!open(group[centre].vertex)) continue;
+        std::vector<std::pair<int, double>> members;
+        for (const auto& [v, dv] : distances_within(group[centre].vertex, open, ring, mesh, radius))
+            members.push_back({v, uncovered[v]});
+        std::sort(members.begin(), members.end());
+        ConeCluster c;
+        for (const auto& [v, a] : members) {
+            c.members.push_back(v);
+            c.angles.push_back(a);
+            uncovered.erase(v);
+        }
+        place_merged_cone(c, ring, mesh);
+        out.push_back(std::move(c));
+    }
+    return out;
+}
+
 }  // namespace
 
-std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry) {
+std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry, double radius) {
     const auto ring = geometry.topology().vertex_neighbours();
     std::unordered_map<int, int> index;  // vertex → position in `cones`
     for (int k = 0; k < static_cast<int>(cones.size()); ++k) index[cones[k].vertex] = k;
@@ -58,70 +130,46 @@ std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem
             auto it = index.find(w);
             if (it != index.end()) uf.unite(k, it->second);
         }
-    std::map<int, std::vector<int>> groups;  // root → cone positions (ordered for determinism)
-    for (int k = 0; k < static_cast<int>(cones.size()); ++k) groups[uf.find(k)].push_back(k);
+    std::map<int, std::vector<Cone>> groups;  // root → its cones (ordered for determinism)
+    for (int k = 0; k < static_cast<int>(cones.size()); ++k) groups[uf.find(k)].push_back(cones[k]);
 
     std::vector<ConeCluster> out;
-    for (auto& [root, ks] : groups) {
-        ConeCluster c;
-        double sum = 0.0;
-        for (int k : ks) {
-            c.members.push_back(cones[k].vertex);
-            sum += cones[k].angle;
-        }
-        std::sort(c.members.begin(), c.members.end());
-        std::unordered_map<int, int> local;
-        for (int j = 0; j < static_cast<int>(c.members.size()); ++j) local[c.members[j]] = j;
-        int best = c.members.front();
-        double best_cost = std::numeric_limits<double>::infinity();
-        if (c.members.size() > kExactMeanLimit) {
-            // Quadratic cost of the exact discrete mean is too high for huge clusters (e.g. a
-            // cone at every vertex of a sphere): take the member nearest the |φ|-weighted
-            // centroid instead.
-            Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();
-            double weight = 0.0;
-            for (int v : c.members) {
-                const double a = std::abs(cones[index[v]].angle);
-                centroid += a * geometry.mesh().positions.row(v);
-                weight += a;
-            }
-            centroid /= weight;
-            for (int v : c.members) {
-                const double dist = (geometry.mesh().positions.row(v) - centroid).squaredNorm();
-                if (dist < best_cost) {
-                    best_cost = dist;
-                    best = v;
-                }
-            }
-        } else if (c.members.size() > 1) {
-            for (int candidate : c.members) {
-                const auto d = distances_within(candidate, c.members, local, ring, geometry.mesh());
-                double cost = 0.0;
-                for (int j = 0; j < static_cast<int>(c.members.size()); ++j)
-                    cost += std::abs(cones[index[c.members[j]]].angle) * d[j] * d[j];
-                if (cost < best_cost) {
-                    best_cost = cost;
-                    best = candidate;
-                }
-            }
-        }
-        c.merged = {best, sum};
-        out.push_back(std::move(c));
-    }
+    for (auto& [root, group] : groups)
+        for (auto& c : cover(group, radius, ring, geometry.mesh())) out.push_back(std::move(c));
     std::sort(out.begin(), out.end(), [](const ConeCluster& a, const ConeCluster& b) { return a.merged.vertex < b.merged.vertex; });
     return out;
 }
 
 std::vector<Cone> merged_cones(const std::vector<ConeCluster>& clusters) {
     std::vector<Cone> out;
-    for (const auto& c : clusters) out.push_back(c.merged);
+    for (const auto& c : clusters) {
+        if (c.merge) {
+            out.push_back(c.merged);
+            continue;
+        }
+        for (size_t j = 0; j < c.members.size(); ++j) out.push_back({c.members[j], c.angles[j]});
+    }
+    std::sort(out.begin(), out.end(), [](const Cone& a, const Cone& b) { return a.vertex < b.vertex; });
     return out;
 }
 
-double total_angle(const std::vector<Cone>& cones) {
+double absolute_angle(const std::vector<Cone>& cones) {
     double s = 0.0;
     for (const auto& c : cones) s += std::abs(c.angle);
     return s;
+}
+
+double signed_angle(const std::vector<Cone>& cones) {
+    double s = 0.0;
+    for (const auto& c : cones) s += c.angle;
+    return s;
+}
+
+std::vector<Cone> unusable_cones(const std::vector<Cone>& cones) {
+    std::vector<Cone> out;
+    for (const auto& c : cones)
+        if (c.angle >= 2 * std::numbers::pi) out.push_back(c);
+    return out;
 }
 
 }  // namespace madcones::problems

@@ -1,13 +1,15 @@
 #pragma once
-// From the optimal measure to a usable cone list (paper §6.1).
+// From the optimal measure to cone candidates (paper §6.1).
 //
 // Raw cones are the vertices where |μ| exceeds a tolerance (the optimum is stratified: cone
-// angles or round-off). Edge-connected groups of raw cones are clusters; each cluster is
-// replaced by one cone carrying the cluster's summed angle, placed at the cluster's discrete
-// Fréchet mean: the cluster vertex c minimising Σ_j |φ_j| d(c, v_j)², with d the shortest
-// edge-path length inside the cluster (the paper places it at the Fréchet mean; restricting
-// to cluster vertices keeps it a mesh vertex, and the |φ|-weighting lets a dominant cone win).
-// Clusters of more than 256 cones use the member nearest the |φ|-weighted centroid instead.
+// angles or round-off). Edge-connected groups of raw cones are covered by *tiny clusters*:
+// groups whose members lie within `radius` (shortest edge path through members, unit-area
+// mesh) of a centre, the heaviest member not yet covered. A cluster's merge candidate is one
+// cone carrying the cluster's summed angle at its discrete Fréchet mean: the member c
+// minimising Σ_j |φ_j| d(c, v_j)² (restricting the paper's Fréchet mean to members keeps it a
+// mesh vertex; the |φ|-weighting lets a dominant cone win). Whether a cluster is merged is
+// decided by the energy it costs (cone_merging.hpp), not here.
+#include <string>
 #include <vector>
 
 #include "fem/geometry.hpp"
@@ -20,14 +22,29 @@ struct Cone {
 };
 
 struct ConeCluster {
-    std::vector<int> members;  // raw cone vertices, ascending
-    Cone merged;               // summed angle at the Fréchet mean
+    std::vector<int> members;    // raw cone vertices, ascending
+    std::vector<double> angles;  // their angles, parallel to members
+    Cone merged;                 // summed angle at the Fréchet mean
+    double radius = 0;           // largest path distance from merged.vertex to a member
+    bool merge = true;           // false: the members stay separate cones (cone_merging.hpp)
+    std::string kept_apart;      // why a cluster of several cones was not merged
 };
 
+// A cluster's radius is at most this, on the unit-area mesh, unless told otherwise: small
+// against the surface (the paper's clusters are a few vertices wide on fine meshes), large
+// against the edge length of every mesh the tests use (elephant's clusters: radius ≤ 0.011).
+constexpr double kDefaultClusterRadius = 0.1;
+
 std::vector<Cone> extract_cones(const fem::Vector& mu_per_vertex, double tolerance);
-std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry);
+std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry,
+                                       double radius = kDefaultClusterRadius);
+// The cones after merging: one per merged cluster, every member of the others.
 std::vector<Cone> merged_cones(const std::vector<ConeCluster>& clusters);
 
-double total_angle(const std::vector<Cone>& cones);  // Σ|φ|
+double absolute_angle(const std::vector<Cone>& cones);  // Σ|φ|, the measure norm
+double signed_angle(const std::vector<Cone>& cones);    // Σφ, which Gauss–Bonnet fixes on closed surfaces
+
+// Cones whose angle defect is ≥ 2π: a cone angle 2π − φ ≤ 0, which no flattening realises.
+std::vector<Cone> unusable_cones(const std::vector<Cone>& cones);
 
 }  // namespace madcones::problems

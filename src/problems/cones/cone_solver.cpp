@@ -3,32 +3,18 @@
 #include <stdexcept>
 
 #include "control/semismooth_newton.hpp"
-#include <chrono>
-#include "control/state_solve.hpp"
 
 namespace madcones::problems {
 
 namespace {
-
-// Engine control vector for a cone set, keeping the boundary-data sites of `reference`.
-fem::Vector control_with_cones(const ConeProblem& p, const std::vector<Cone>& cones, const fem::Vector& reference) {
-    fem::Vector mu = reference;
-    for (int k = 0; k < p.num_sites(); ++k)
-        if (p.site_kind(k) == SiteKind::cone) mu[k] = 0.0;
-    for (const Cone& c : cones) {
-        const int k = p.site_of_vertex(c.vertex);
-        if (k < 0) throw std::logic_error("cone at a vertex without a site");
-        mu[k] += c.angle;
-    }
-    return mu;
-}
 
 ConeConfiguration configuration(const ConeProblem& p, std::vector<Cone> cones, const fem::Vector& u,
                                 const fem::Vector& phi, const fem::Vector& mu) {
     ConeConfiguration c;
     c.fields = p.fields(u, phi, mu);
     c.energy = c.fields.energy;
-    c.total_angle = total_angle(cones);
+    c.absolute_angle = absolute_angle(cones);
+    c.signed_angle = signed_angle(cones);
     c.cones = std::move(cones);
     return c;
 }
@@ -67,13 +53,14 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
 
     const fem::Vector cone_mu = problem.fields(r.solve).mu;  // cone sites only, per vertex
     r.raw = configuration(problem, extract_cones(cone_mu, options.cone_tolerance), r.solve.u, r.solve.phi, r.solve.mu);
-    r.clusters = cluster_cones(r.raw.cones, problem.geometry());
+    r.clusters = cluster_cones(r.raw.cones, problem.geometry(), options.merge.radius);
     if (!r.solve.converged) {
         // No optimum to post-process: the merged state would be solved with a μ that does not
         // satisfy the state equation (on closed surfaces it may not even balance the kernel).
         // Report the raw iterate as it is; front ends flag the run as not converged.
         r.merged = r.raw;
         r.reoptimization_note = "the convex solve did not converge";
+        for (auto& c : r.clusters) c.merge = c.members.size() == 1;
         return r;
     }
     if (problem.num_sites() == 0) {
@@ -83,11 +70,11 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
         return r;
     }
 
-    // Merged cones: same boundary data, state re-solved (no optimisation).
-    const auto merged = merged_cones(r.clusters);
-    const fem::Vector mu_merged = control_with_cones(problem, merged, r.solve.mu);
-    const fem::Vector u_merged = control::solve_state(problem.control_problem(), mu_merged);
-    r.merged = configuration(problem, merged, u_merged, fem::Vector::Zero(mu_merged.size()), mu_merged);
+    // Merged cones: the clusters whose merge costs (almost) nothing, state re-solved with the
+    // same boundary data (no optimisation).
+    MergedState merged = decide_merges(problem, r.solve.mu, r.raw.energy, r.clusters, options.merge);
+    const fem::Vector mu_merged = merged.mu;
+    r.merged = configuration(problem, merged.cones, merged.u, fem::Vector::Zero(mu_merged.size()), mu_merged);
 
     if (!options.reoptimize) {
         r.reoptimization_note = "disabled";
@@ -96,7 +83,7 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     // Even with nothing merged re-optimising lowers the energy: it drops the λ-shrinkage of
     // the angles, keeping the support the convex problem chose.
     std::vector<int> support;
-    for (const Cone& c : merged) support.push_back(c.vertex);
+    for (const Cone& c : r.merged.cones) support.push_back(c.vertex);
     try {
         Reoptimized re = reoptimize_on_support(problem, backend, support,
                                                control::InitialGuess{r.solve.u, r.solve.phi, mu_merged}, options.solver);

@@ -7,6 +7,7 @@
 
 #include "control/newton_system.hpp"
 #include "problems/cones/cone_extraction.hpp"
+#include "problems/cones/cone_merging.hpp"
 #include "problems/cones/cone_problem.hpp"
 
 namespace madcones::problems {
@@ -15,6 +16,7 @@ struct ConeSolveOptions {
     control::SolverOptions solver;
     double cone_tolerance = 1e-12;  // |μ| above this is a cone (§6.1)
     bool reoptimize = true;         // re-optimise the angles on the merged support
+    MergeOptions merge;             // which clusters become one cone (cone_merging.hpp)
     control::InitialGuess initial;  // warm start of the convex solve (e.g. multires.hpp); empty: zero
 };
 
@@ -23,7 +25,8 @@ struct ConeConfiguration {
     std::vector<Cone> cones;
     ConeFields fields;
     double energy = 0;
-    double total_angle = 0;  // Σ|φ|
+    double absolute_angle = 0;  // Σ|φ|, the measure norm
+    double signed_angle = 0;    // Σφ (2πχ less the boundary's turning, by Gauss–Bonnet)
 };
 
 struct ConeResult {
@@ -31,8 +34,8 @@ struct ConeResult {
     double lambda = 0;
     control::SolveResult solve;  // the convex problem: certificate, history, timings
     ConeConfiguration raw;       // the convex optimum's cones
-    std::vector<ConeCluster> clusters;
-    ConeConfiguration merged;                  // one cone per cluster, state re-solved
+    std::vector<ConeCluster> clusters;         // tiny clusters of raw cones, each merged or kept apart
+    ConeConfiguration merged;                  // one cone per merged cluster, state re-solved
     std::optional<ConeConfiguration> reoptimized;  // best angles on the merged support
     std::string reoptimization_note;           // why it was skipped, if it was
     int reoptimization_linear_solves = 0;

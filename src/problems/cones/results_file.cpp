@@ -28,17 +28,20 @@ constexpr NamedField kFields[] = {
     {"final_mu", "cone angles of the final configuration per vertex"},
 };
 
-void write_cone_table(io::Hdf5File& f, const std::string& path, const std::vector<Cone>& cones, const char* what) {
-    std::vector<int> v;
+void write_cone_table(io::Hdf5File& f, const std::string& path, const std::vector<Cone>& cones, const char* what,
+                      const std::vector<int>& file_vertex) {
+    std::vector<int> v, fv;
     std::vector<double> a;
     for (const auto& c : cones) {
         v.push_back(c.vertex);
+        fv.push_back(file_vertex[c.vertex]);
         a.push_back(c.angle);
     }
-    f.write_table(path, {{"vertex", v}, {"angle", a}});
+    f.write_table(path, {{"vertex", v}, {"angle", a}, {"file_vertex", fv}});
     f.set_attribute(path, "description", what);
     f.set_attribute(path, "count", static_cast<std::int64_t>(cones.size()));
-    f.set_attribute(path, "total_angle_over_pi", total_angle(cones) / std::numbers::pi);
+    f.set_attribute(path, "angle_sum_over_pi", signed_angle(cones) / std::numbers::pi);
+    f.set_attribute(path, "abs_angle_sum_over_pi", absolute_angle(cones) / std::numbers::pi);
 }
 
 void write_history(io::Hdf5File& f, const std::vector<control::IterationRecord>& h) {
@@ -106,6 +109,13 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     f.set_attribute("/mesh", "boundary_loops", static_cast<std::int64_t>(c.topology.boundary_loops().size()));
     f.set_attribute("/mesh", "length_scale_to_unit_area", c.length_scale);
     f.set_attribute("/mesh", "index_base", static_cast<std::int64_t>(0));
+    std::vector<int> file_vertex = c.file_vertex;
+    if (file_vertex.empty())
+        for (int v = 0; v < c.original_mesh.num_vertices(); ++v) file_vertex.push_back(v);
+    f.write_dataset("/mesh/file_vertex", file_vertex);
+    bool renumbered = false;  // by a repair on reading: /mesh is not the file's numbering
+    for (size_t v = 0; v < file_vertex.size(); ++v) renumbered |= file_vertex[v] != static_cast<int>(v);
+    f.set_attribute("/mesh", "renumbered", static_cast<std::int64_t>(renumbered));
 
     for (const auto& p : c.parameters)
         std::visit([&](const auto& v) { f.set_attribute("/parameters", p.name, v); }, p.value);
@@ -121,19 +131,30 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
         f.set_attribute(p, "description", kFields[k].description);
     }
 
-    write_cone_table(f, "/cones/raw", r.raw.cones, "cones of the convex optimum (|mu| > cone_tolerance)");
-    write_cone_table(f, "/cones/merged", r.merged.cones, "one cone per edge-connected cluster, at its Fréchet mean");
+    write_cone_table(f, "/cones/raw", r.raw.cones, "cones of the convex optimum (|mu| > cone_tolerance)", file_vertex);
+    write_cone_table(f, "/cones/merged", r.merged.cones,
+                     "one cone per merged tiny cluster (at its Fréchet mean), the members of the others", file_vertex);
     write_cone_table(f, "/cones/final", r.final_configuration().cones,
-                     r.reoptimized ? "merged cones with angles re-optimised on that support" : "merged cones");
-    std::vector<int> members, offsets{0};
+                     r.reoptimized ? "merged cones with angles re-optimised on that support" : "merged cones", file_vertex);
+    std::vector<int> members, offsets{0}, merged_vertex, merged_flag;
+    std::vector<double> merged_angle, radius;
     for (const auto& cl : r.clusters) {
         members.insert(members.end(), cl.members.begin(), cl.members.end());
         offsets.push_back(static_cast<int>(members.size()));
+        merged_vertex.push_back(cl.merged.vertex);
+        merged_angle.push_back(cl.merged.angle);
+        merged_flag.push_back(cl.merge ? 1 : 0);
+        radius.push_back(cl.radius);
     }
     f.write_dataset("/cones/clusters/members", members);
     f.write_dataset("/cones/clusters/offsets", offsets);
+    f.write_dataset("/cones/clusters/merged_vertex", merged_vertex);
+    f.write_dataset("/cones/clusters/merged_angle", merged_angle);
+    f.write_dataset("/cones/clusters/merged", merged_flag);
+    f.write_dataset("/cones/clusters/radius", radius);
     f.set_attribute("/cones/clusters", "description",
-                    "cluster k holds members[offsets[k]:offsets[k+1]] (raw cone vertices); merged cone k is its cone");
+                    "cluster k holds members[offsets[k]:offsets[k+1]] (raw cone vertices); merged[k] = 1: they became one "
+                    "cone of merged_angle[k] at merged_vertex[k]; 0: they stay apart (doc/cones.md); radius[k] on the unit-area mesh");
     f.set_attribute("/cones", "reoptimized", static_cast<std::int64_t>(r.reoptimized.has_value()));
     f.set_attribute("/cones", "reoptimization_note", r.reoptimization_note);
 

@@ -15,7 +15,7 @@ struct BudgetResult;
 
 namespace madcones::problems {
 
-inline constexpr int kResultsFormatVersion = 1;
+inline constexpr int kResultsFormatVersion = 2;  // 2: angle sums signed and absolute, file_vertex, cluster decisions
 
 using ParameterValue = std::variant<double, std::int64_t, std::string>;
 struct Parameter {
@@ -38,6 +38,11 @@ struct ResultsFileContent {
     Provenance provenance;
     double total_seconds = 0;
     const BudgetResult* budget = nullptr;  // a cone-budget run: written as /budget
+    // 0-based position in the mesh file of every vertex of /mesh (io::VertexNumbering; empty:
+    // the identity). Vertex indices in the results file refer to /mesh, the mesh as solved
+    // (after any repair on reading); /mesh/file_vertex and the cone tables' file_vertex
+    // column translate them to the file.
+    std::vector<int> file_vertex = {};
 };
 
 void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& content);

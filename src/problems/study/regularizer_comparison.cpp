@@ -41,11 +41,11 @@ SupportSummary summarize_support(const SolveRecord& r) {
         cones.push_back({c.vertex, c.angle});
     }
     std::sort(magnitude.begin(), magnitude.end(), std::greater<>());
-    for (double m : magnitude) s.total_angle += m;
+    for (double m : magnitude) s.absolute_angle += m;
     double running = 0;
     for (double m : magnitude) {
         running += m;
-        s.top_fraction.push_back(s.total_angle > 0 ? running / s.total_angle : 1.0);
+        s.top_fraction.push_back(s.absolute_angle > 0 ? running / s.absolute_angle : 1.0);
     }
     const fem::Topology top(r.unit_mesh.triangles, r.unit_mesh.num_vertices());
     const fem::MeshGeometry geo(r.unit_mesh, top);

@@ -25,7 +25,7 @@ std::string regularizer_variant(ComparedRegularizer r);  // "closed", "l1-foil"
 struct SupportSummary {
     int support = 0;          // vertices with |μ_i| > cone tolerance
     int clusters = 0;         // edge-connected groups of them
-    double total_angle = 0;   // Σ|μ_i|
+    double absolute_angle = 0;   // Σ|μ_i|
     // top_fraction[k − 1]: share of Σ|μ_i| carried by the k largest |μ_i| (k = 1 … support).
     std::vector<double> top_fraction;
     // Largest distance of a support vertex from its cluster's merged cone, over all clusters,

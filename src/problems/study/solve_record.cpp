@@ -62,10 +62,10 @@ SolveRecord make_solve_record(fem::SurfaceMesh unit_mesh, double length_scale, c
     s.kkt_residual = c.kkt_residual();
     s.converged = r.solve.converged;
     s.energy_raw = r.raw.energy;
-    s.total_angle_raw = r.raw.total_angle;
+    s.absolute_angle_raw = r.raw.absolute_angle;
     const auto& fin = r.final_configuration();
     s.energy_final = fin.energy;
-    s.total_angle_final = fin.total_angle;
+    s.absolute_angle_final = fin.absolute_angle;
     s.raw_cones = locate(r.raw.cones, unit_mesh);
     s.final_cones = locate(fin.cones, unit_mesh);
     s.seconds = seconds;

@@ -43,7 +43,7 @@ struct SolveRecord {
     int rejected_gammas = 0, schedule_extensions = 0;
 
     double objective = 0, energy_raw = 0, energy_final = 0;
-    double total_angle_raw = 0, total_angle_final = 0;  // Σ|φ|
+    double absolute_angle_raw = 0, absolute_angle_final = 0;  // Σ|φ|
     double duality_gap = 0, relative_gap = 0, kkt_residual = 0;
     bool converged = false;
     double seconds = 0;  // problem set-up, solve and post-processing

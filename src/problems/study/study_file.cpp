@@ -83,8 +83,8 @@ void write_record(io::Hdf5File& f, const std::string& g, const SolveRecord& r) {
     f.set_attribute(g, "objective", r.objective);
     f.set_attribute(g, "energy_raw", r.energy_raw);
     f.set_attribute(g, "energy_final", r.energy_final);
-    f.set_attribute(g, "total_angle_raw_over_pi", r.total_angle_raw / kPi);
-    f.set_attribute(g, "total_angle_final_over_pi", r.total_angle_final / kPi);
+    f.set_attribute(g, "abs_angle_sum_raw_over_pi", r.absolute_angle_raw / kPi);
+    f.set_attribute(g, "abs_angle_sum_final_over_pi", r.absolute_angle_final / kPi);
     f.set_attribute(g, "cones_raw", I(r.raw_cones.size()));
     f.set_attribute(g, "cones_final", I(r.final_cones.size()));
     f.set_attribute(g, "duality_gap", r.duality_gap);
@@ -149,8 +149,8 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
         energy.push_back(r.energy_raw);
         denergy.push_back(k + 1 < L.size() ? std::abs(r.energy_raw - L[k + 1].energy_raw) : kNaN);
         energy_final.push_back(r.energy_final);
-        angle_raw.push_back(r.total_angle_raw / kPi);
-        angle_final.push_back(r.total_angle_final / kPi);
+        angle_raw.push_back(r.absolute_angle_raw / kPi);
+        angle_final.push_back(r.absolute_angle_final / kPi);
         cones_raw.push_back(static_cast<int>(r.raw_cones.size()));
         cones_final.push_back(static_cast<int>(r.final_cones.size()));
         match.push_back(max_match_distance(r));
@@ -172,8 +172,8 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
                                {"energy_raw", energy},
                                {"energy_difference", denergy},
                                {"energy_final", energy_final},
-                               {"total_angle_raw_over_pi", angle_raw},
-                               {"total_angle_final_over_pi", angle_final},
+                               {"abs_angle_sum_raw_over_pi", angle_raw},
+                               {"abs_angle_sum_final_over_pi", angle_final},
                                {"cones_raw", cones_raw},
                                {"cones_final", cones_final},
                                {"max_match_distance", match},
@@ -218,8 +218,8 @@ void write_lambda_sweep(const std::filesystem::path& path, const LambdaSweep& sw
         objective.push_back(r.objective);
         energy.push_back(r.energy_raw);
         energy_final.push_back(r.energy_final);
-        angle_raw.push_back(r.total_angle_raw / kPi);
-        angle_final.push_back(r.total_angle_final / kPi);
+        angle_raw.push_back(r.absolute_angle_raw / kPi);
+        angle_final.push_back(r.absolute_angle_final / kPi);
         match.push_back(max_match_distance(r));
         solves.push_back(r.linear_solves);
         stage2.push_back(r.stage2_iterations);
@@ -234,8 +234,8 @@ void write_lambda_sweep(const std::filesystem::path& path, const LambdaSweep& sw
                                {"objective", objective},
                                {"energy_raw", energy},
                                {"energy_final", energy_final},
-                               {"total_angle_raw_over_pi", angle_raw},
-                               {"total_angle_final_over_pi", angle_final},
+                               {"abs_angle_sum_raw_over_pi", angle_raw},
+                               {"abs_angle_sum_final_over_pi", angle_final},
                                {"max_match_distance", match},
                                {"linear_solves", solves},
                                {"stage2_iterations", stage2},
@@ -273,7 +273,7 @@ void write_regularizer_comparison(const std::filesystem::path& path, const Regul
             f.set_attribute(g, "regularizer", regularizer_key(run.regularizer));
             f.set_attribute(g, "support", I(s.support));
             f.set_attribute(g, "clusters", I(s.clusters));
-            f.set_attribute(g, "total_angle_over_pi", s.total_angle / kPi);
+            f.set_attribute(g, "abs_angle_sum_over_pi", s.absolute_angle / kPi);
             f.set_attribute(g, "concentration", top_fraction(s, c.concentration_k));
             f.set_attribute(g, "max_cluster_radius", s.max_cluster_radius);
             f.set_attribute(g, "max_cluster_radius_over_h", s.max_cluster_radius / r.h_mean);
@@ -309,7 +309,7 @@ void write_regularizer_comparison(const std::filesystem::path& path, const Regul
             support.push_back(s.support);
             clusters.push_back(s.clusters);
             cones_final.push_back(static_cast<int>(r.final_cones.size()));
-            angle.push_back(s.total_angle / kPi);
+            angle.push_back(s.absolute_angle / kPi);
             conc.push_back(top_fraction(s, c.concentration_k));
             top1.push_back(top_fraction(s, 1));
             radius.push_back(s.max_cluster_radius / r.h_mean);
@@ -332,7 +332,7 @@ void write_regularizer_comparison(const std::filesystem::path& path, const Regul
                                {"support", support},
                                {"clusters", clusters},
                                {"cones_final", cones_final},
-                               {"total_angle_over_pi", angle},
+                               {"abs_angle_sum_over_pi", angle},
                                {"concentration", conc},
                                {"top1_fraction", top1},
                                {"max_cluster_radius_over_h", radius},

@@ -19,7 +19,7 @@ struct StudyProvenance {
     std::string projection;   // what refined midpoints are projected onto ("none" if nothing)
 };
 
-inline constexpr int kStudyFormatVersion = 1;
+inline constexpr int kStudyFormatVersion = 2;  // 2: total_angle_*_over_pi (Σ|φ|) renamed abs_angle_sum_*_over_pi
 
 void write_level_study(const std::filesystem::path& path, const LevelStudy& study, const StudySolverOptions& options,
                        const StudyProvenance& provenance);

@@ -66,7 +66,7 @@ std::string format_level_table(const LevelStudy& study) {
 
 std::string format_sweep_line(int k, const SolveRecord& r) {
     return format("  λ %-8g (%d)  cones %zu → %zu  total angle %.4gπ  energy %.10g  objective %.10g  solves %d  %.2f s%s",
-                  r.lambda, k, r.raw_cones.size(), r.final_cones.size(), r.total_angle_final / std::numbers::pi,
+                  r.lambda, k, r.raw_cones.size(), r.final_cones.size(), r.absolute_angle_final / std::numbers::pi,
                   r.energy_final, r.objective, r.linear_solves, r.seconds, r.converged ? "" : "  NOT CONVERGED");
 }
 
@@ -75,7 +75,7 @@ std::string format_sweep_table(const LambdaSweep& sweep) {
                            "angle/π", "energy_raw", "energy_final", "objective", "solves", "gap", "seconds");
     for (const auto& r : sweep.solves)
         s += format("%10g %10zu %11zu %11.5f %14.10f %14.10f %16.10f %7d %9.1e %8.2f%s\n", r.lambda, r.raw_cones.size(),
-                    r.final_cones.size(), r.total_angle_final / std::numbers::pi, r.energy_raw, r.energy_final,
+                    r.final_cones.size(), r.absolute_angle_final / std::numbers::pi, r.energy_raw, r.energy_final,
                     r.objective, r.linear_solves, r.duality_gap, r.seconds, r.converged ? "" : "  NOT CONVERGED");
     s += "  angle/π: total |angle| of the final cones over π\n";
     return s;
