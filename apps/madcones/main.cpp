@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "apps/common/cli_util.hpp"
+#include "apps/common/interrupts.hpp"
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
 #include "control/petsc_session.hpp"
@@ -181,6 +182,12 @@ int main(int argc, char** argv) {
         std::unique_ptr<control::PetscSession> petsc;
         if (o.backend == "petsc") petsc = std::make_unique<control::PetscSession>(petsc_argc, petsc_argv);
         return app::run(o);
+    } catch (const app::Interrupted& e) {
+        std::cerr << "madcones: " << e.what() << ": no output written\n";
+        app::exit_by_signal(e.signal);
+    } catch (const app::UsageError& e) {
+        std::cerr << "madcones: error: " << e.what() << " (see madcones --help)\n";
+        return 2;
     } catch (const std::exception& e) {
         std::cerr << "madcones: error: " << e.what() << "\n";
         return 1;

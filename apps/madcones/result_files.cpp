@@ -5,6 +5,7 @@
 #include <ctime>
 #include <iostream>
 
+#include "apps/common/interrupts.hpp"
 #include "apps/madcones/shell.hpp"
 #include "io/msh_views.hpp"
 #include "io/output_set.hpp"
@@ -80,6 +81,7 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
     const std::string prefix = in.options.output_prefix;
     const std::filesystem::path h5_final = prefix + ".h5";
     const auto& r = in.result;
+    const InterruptWatch interrupts;  // from here a Ctrl-C removes the staged files (interrupts.hpp)
     io::OutputSet out;
 
     const auto h5 = out.stage(h5_final);
@@ -89,6 +91,7 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
                                           problems::file_hash_fnv1a64(in.options.input), now_iso8601()},
                                          in.total_seconds, in.budget, file_vertices(in.numbering, in.unit_mesh.num_vertices())};
     problems::write_results_h5(h5, content);
+    InterruptWatch::check();
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.original_mesh.num_vertices(),
                                  in.original_mesh.num_triangles());
     const auto& opt = r.raw.fields;
@@ -104,24 +107,30 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
     for (const auto& c : r.final_configuration().cones)
         file_cones.push_back({in.numbering.to_file(c.vertex) - in.numbering.base(), c.angle});
     problems::write_cone_file(out.stage(prefix + ".cones.txt"), file_cones, header, in.numbering.base());
+    InterruptWatch::check();
     if (in.options.pictures) {
         // Pictures are rendered from the (staged) results file by the Python tool; if Python,
         // h5py or matplotlib is missing the run still succeeds, with a warning.
         const auto mesh_png = out.stage(prefix + ".mesh.png"), conv_png = out.stage(prefix + ".convergence.png");
         const auto budget_png = in.budget ? out.stage(prefix + ".budget.png") : std::filesystem::path();
         const std::string render = render_tool_path();
-        std::string cmd = shell_quote(render) + " " + shell_quote(h5.string()) + " --mesh-png " +
-                          shell_quote(mesh_png.string()) + " --convergence-png " + shell_quote(conv_png.string());
-        if (in.budget) cmd += " --budget-png " + shell_quote(budget_png.string());
-        cmd += " > /dev/null";
-        if (render.empty() || std::system(cmd.c_str()) != 0) {
-            std::cerr << "madcones: warning: pictures not rendered (" << (render.empty() ? "madcones-render not found" : cmd)
+        std::vector<std::string> cmd = {render, h5.string(), "--mesh-png", mesh_png.string(), "--convergence-png",
+                                        conv_png.string()};
+        if (in.budget) cmd.insert(cmd.end(), {"--budget-png", budget_png.string()});
+        if (render.empty() || run_helper(cmd) != 0) {
+            std::string shown;
+            for (const auto& a : cmd) {
+                if (!shown.empty()) shown += ' ';
+                shown += shell_quote(a);
+            }
+            std::cerr << "madcones: warning: pictures not rendered (" << (render.empty() ? "madcones-render not found" : shown)
                       << "); use --no-pictures to skip them\n";
             out.unstage(mesh_png);
             out.unstage(conv_png);
             if (in.budget) out.unstage(budget_png);
         }
     }
+    InterruptWatch::check();  // the last chance to leave nothing behind
     out.commit();
     return out.committed();
 }

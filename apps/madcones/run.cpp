@@ -87,6 +87,16 @@ void print_summary(std::FILE* out, const RunOptions& o, const fem::SurfaceMesh& 
     std::fprintf(out, "  time        %.3f s in all\n", seconds);
 }
 
+// --cones 0 on a closed surface with χ ≠ 0: Gauss–Bonnet needs cones totalling 2πχ, so the
+// budget cannot be met; say so before solving rather than after (exit 4).
+void check_cone_count(const RunOptions& o, const fem::Topology& top) {
+    const int chi = top.euler_characteristic();
+    const bool closed_variant = o.variant == "closed" || (o.variant == "auto" && top.is_closed());
+    if (o.max_cones && *o.max_cones == 0 && closed_variant && chi != 0 && o.free_cones.empty() && o.free_cones_file.empty())
+        throw UsageError("--cones 0: on a closed surface the cone angles must total 2πχ = " + std::to_string(2 * chi) +
+                         "π (Gauss–Bonnet; χ = " + std::to_string(chi) + "), so at least one cone is needed");
+}
+
 // A final cone of angle defect ≥ 2π has no positive cone angle: no flattening realises it.
 // Merging never creates one (cone_merging.hpp); the convex optimum itself may (a sphere
 // with one free cone puts all of 4π there), so say so rather than hand it on silently.
@@ -235,7 +245,13 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
 
 int run(const RunOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!o.output_prefix.empty()) io::OutputSet::check_writable(o.output_prefix + ".h5");
+    if (!o.output_prefix.empty()) {
+        try {
+            io::OutputSet::check_prefix(o.output_prefix);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(e.what());
+        }
+    }
 
     io::MeshReadReport report;
     fem::SurfaceMesh mesh = io::read_mesh(o.input, &report);
@@ -246,7 +262,13 @@ int run(const RunOptions& o) {
     fem::Topology top(mesh.triangles, mesh.num_vertices());
     fem::MeshGeometry geo(mesh, top);
 
-    auto problem = problems::make_cone_problem(o.variant, geo, settings_from(o, geo, numbering));
+    check_cone_count(o, top);
+    std::unique_ptr<problems::ConeProblem> problem;
+    try {
+        problem = problems::make_cone_problem(o.variant, geo, settings_from(o, geo, numbering));
+    } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument(o.input + ": " + e.what());  // the mesh does not suit the options
+    }
     const std::string backend_name = control::resolve_backend(o.backend, problem->control_problem());
     auto backend = control::make_backend(backend_name);
     problems::ConeSolveOptions opt;

@@ -148,7 +148,7 @@ std::vector<std::filesystem::path> write_outputs(const CommonOptions& co, const 
 
 int run_levels(const LevelsOptions& lo, const CommonOptions& co) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!co.output_prefix.empty()) io::OutputSet::check_writable(co.output_prefix + ".h5");
+    if (!co.output_prefix.empty()) io::OutputSet::check_prefix(co.output_prefix);
     study::StudyProvenance p{kVersion, kGitHash, co.command_line, now_iso8601(), "", "", "", ""};
     const std::vector<study::StudyLevel> levels = build_levels(lo, co, p);
     study::check_options_fit(levels.front().mesh, co.solver);  // every level has the same topology
@@ -229,7 +229,7 @@ std::vector<std::filesystem::path> write_sweep_outputs(const CommonOptions& co, 
 
 int run_sweep(const SweepOptions& so, const CommonOptions& co) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!co.output_prefix.empty()) io::OutputSet::check_writable(co.output_prefix + ".h5");
+    if (!co.output_prefix.empty()) io::OutputSet::check_prefix(co.output_prefix);
     study::StudyProvenance p{kVersion, kGitHash, co.command_line, now_iso8601(), "", "", "", "none"};
     fem::SurfaceMesh mesh;
     if (!so.geometry.empty()) {
@@ -291,7 +291,7 @@ void check_regularizers_options(const LevelsOptions& lo) {
 
 int run_regularizers(LevelsOptions lo, const CommonOptions& co) {
     const auto t0 = std::chrono::steady_clock::now();
-    if (!co.output_prefix.empty()) io::OutputSet::check_writable(co.output_prefix + ".h5");
+    if (!co.output_prefix.empty()) io::OutputSet::check_prefix(co.output_prefix);
     study::StudyProvenance p{kVersion, kGitHash, co.command_line, now_iso8601(), "", "", "", ""};
     if (lo.sizes.empty()) lo.refinements = 1;
     std::vector<study::StudyLevel> tessellations = build_levels(lo, co, p);

@@ -4,6 +4,7 @@
 // commit (or the object is destroyed without it), every temporary is removed, so a failed
 // run leaves no partial or mismatched result files behind.
 #include <filesystem>
+#include <string>
 #include <vector>
 
 namespace madcones::io {
@@ -15,9 +16,13 @@ public:
     OutputSet& operator=(const OutputSet&) = delete;
     ~OutputSet();
 
-    // Throws std::runtime_error ("DIR: not a writable directory") if the directory of
-    // `final_path` does not exist or cannot be written; call it before long computations.
+    // Throws std::runtime_error ("DIR: permission denied …", "DIR: not a directory …") unless
+    // the directory of `final_path` exists and is writable, or can be created (like mkdir -p:
+    // stage() creates it) below a writable one; call it before long computations.
     static void check_writable(const std::filesystem::path& final_path);
+    // check_writable for the files PREFIX.*, and std::invalid_argument if `prefix` names a
+    // directory (ends in '/', or is one) instead of a file name prefix.
+    static void check_prefix(const std::string& prefix);
 
     // Temporary path to write `final_path` to (same directory and extension).
     std::filesystem::path stage(const std::filesystem::path& final_path);

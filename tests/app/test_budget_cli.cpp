@@ -64,6 +64,25 @@ TEST_CASE("cones run: at most N final cones, quiet means no progress lines", "[a
     CHECK(last.find("\"budget_kind\": \"max_cones\"") != std::string::npos);
 }
 
+TEST_CASE("cones run on elephant: every final cone keeps a cone angle (defect < 2π)", "[app]") {
+    // Thinning 40 raw cones of a genus-3 surface to 8 once left a cone of defect 6.33: the greedy
+    // (exact model and engine alike) now refuses removals that push a cone to 2π.
+    for (const char* extra : {"", " --budget-weakest"}) {
+        INFO(extra);
+        const Run r = run(mesh("elephant.off") + " --cones 8 --json -q" + extra);
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        CHECK(json_number(r.out, "budget_final_cones") <= 8);
+        const auto start = r.out.find("\"final_cones\": [");
+        REQUIRE(start != std::string::npos);
+        const std::string list = r.out.substr(start, r.out.find(']', start) - start);
+        int cones = 0;
+        for (size_t p = list.find("\"angle\": "); p != std::string::npos; p = list.find("\"angle\": ", p + 1), ++cones)
+            CHECK(std::stod(list.substr(p + 9)) < 2 * 3.141592653589793);
+        CHECK(cones == static_cast<int>(json_number(r.out, "budget_final_cones")));
+    }
+}
+
 TEST_CASE("reweighted rounds appear in the budget path and --budget-no-reweight removes them", "[app]") {
     const Run with = run(mesh("cow.off") + " --max-rms-u 0.3 --json -q");
     const Run without = run(mesh("cow.off") + " --max-rms-u 0.3 --json -q --budget-no-reweight");

@@ -124,8 +124,13 @@ TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[
     expect_refusal(cow + " --backend magma" + out, "--backend", dir);
     expect_refusal(cow + " --steps -2" + out, "--steps", dir);
     expect_refusal(cow + " --angle-bounds 0.5,1" + out, "--angle-bounds", dir);
-    expect_refusal(cow + " --variant dirichlet" + out, "needs a mesh with boundary", dir);
-    expect_refusal(mesh("lion-head.off") + " --variant closed" + out, "without boundary", dir);
+    expect_refusal(cow + " --variant dirichlet" + out, "variant dirichlet treats the boundary, but the mesh has 0 boundary loops (χ = 2, genus 0)", dir);
+    expect_refusal(mesh("lion-head.off") + " --variant closed" + out,
+                   "lion-head.off: variant closed needs a closed surface, but the mesh has 1 boundary loop", dir);
+    expect_refusal(cow + " --variant polygonal" + out, "cow.off: variant polygonal treats the boundary, but the mesh has 0 boundary loops", dir);
+    // Gauss–Bonnet rules out --cones 0 on a closed surface with χ ≠ 0: refused before solving, exit 2.
+    expect_refusal(cow + " --cones 0" + out, "--cones 0: on a closed surface the cone angles must total 2πχ = 4π", dir);
+    CHECK(run(cow + " --cones 0 -q").status == 2);
     expect_refusal(cow + " --free-cones 99999" + out, "out of range", dir);
     expect_refusal(cow + " --positive-cones --free-cones 1 --angle-bounds -1,1" + out, "", dir);
     // Weight and mask files: unreadable, wrong length, not numbers, not 0/1.
@@ -143,13 +148,28 @@ TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[
     // Mesh problems name the file.
     expect_refusal("/nonexistent/mesh.off" + out, "/nonexistent/mesh.off", dir);
     expect_refusal(mesh("knot2.off") + out, "connected components", dir);
-    // Unwritable output directory: refused before any work.
-    const Run r = run(cow + " --output /nonexistent-dir/r");
-    CHECK(r.status != 0);
-    CHECK(r.err.find("output directory does not exist") != std::string::npos);
+    // Output paths are checked before any work: a directory instead of a prefix is a usage
+    // error (exit 2), a path below a plain file cannot be created (exit 1).
+    expect_refusal(cow + " --output " + dir.string() + "/", "expected a file name prefix", dir);
+    CHECK(run(cow + " -q --output " + dir.string()).status == 2);
+    const fs::path plain = fs::temp_directory_path() / ("madcones_cli_plain_" + std::to_string(::getpid()));
+    { std::ofstream(plain) << "x"; }
+    const Run r = run(cow + " --output " + (plain / "r").string());
+    CHECK(r.status == 1);
+    CHECK(r.err.find(plain.string() + ": not a directory") != std::string::npos);
+    fs::remove(plain);
     // Infeasible constraints are explained.
     expect_refusal(mesh("elephant.off") + " --positive-cones" + out, "infeasible: Gauss–Bonnet", dir);
     fs::remove(weights);
+}
+
+TEST_CASE("an output prefix in directories that do not exist yet creates them, like mkdir -p", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_mkdir");
+    const std::string prefix = (dir / "out" / "deeper" / "lion").string();
+    const Run r = run(mesh("lion-head.off") + " -q --no-pictures --output " + prefix);
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt"}) CHECK(fs::exists(prefix + ext));
 }
 
 TEST_CASE("help lists the options and examples", "[app]") {

@@ -4,6 +4,7 @@
 #include <iomanip>
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <numbers>
 #include <set>
 #include <tuple>
 
@@ -222,17 +223,23 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
             while (model.cones() > std::max(1, full / 2)) model.remove(model.cheapest());
             const int half = model.cones();
             double energy = model.energy();
-            for (int k = 0; k < full - half; ++k) {
-                REQUIRE(model.add_cone(problems::SiteScreening{4, peaks}));
+            // An addition is refused where every screened site would push some cone's angle defect
+            // to 2π (cow at small λ: angles up to 5.3); at least one must succeed.
+            int added = 0;
+            for (int k = 0; k < full - half && model.add_cone(problems::SiteScreening{4, peaks}); ++k) {
+                ++added;
                 CHECK(model.cones() == half + k + 1);
                 CHECK(model.energy() < energy);
                 energy = model.energy();
+                for (int v : model.cone_vertices()) CHECK(model.engine_mu()[p->site_of_vertex(v)] < 2 * std::numbers::pi);
             }
+            CHECK(added > 0);
             check_against_engine(*p, *backend, model, r.reoptimized_state);
             // A Green's function cache smaller than one screening (forgotten mid-way) changes nothing.
             problems::RemovalModel small(*p, support, 3);
             while (small.cones() > half) small.remove(small.cheapest());
-            for (int k = 0; k < full - half; ++k) REQUIRE(small.add_cone(problems::SiteScreening{4, peaks}));
+            for (int k = 0; k < added; ++k) REQUIRE(small.add_cone(problems::SiteScreening{4, peaks}));
+            CHECK_FALSE((added < full - half && small.add_cone(problems::SiteScreening{4, peaks})));
             CHECK(small.exchange_pass(problems::SiteScreening{4, peaks}) == model.exchange_pass(problems::SiteScreening{4, peaks}));
             CHECK(small.cone_vertices() == model.cone_vertices());
             INFO("energies " << std::setprecision(17) << small.energy() << " " << model.energy());

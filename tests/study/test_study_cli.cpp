@@ -100,12 +100,13 @@ TEST_CASE("bad study options and inputs: one line, non-zero exit, nothing writte
     expect_refusal("levels --mesh x.off" + out, "--refinements", dir, 2);
     expect_refusal("frobnicate" + out, "frobnicate", dir, 2);
     // Problems found after parsing: a closed variant on a disc, an unreadable mesh.
-    expect_refusal(cap + " --sizes 0.5,0.4 --variant closed" + out, "without boundary", dir, 1);
+    expect_refusal(cap + " --sizes 0.5,0.4 --variant closed" + out, "variant closed needs a closed surface", dir, 1);
     expect_refusal("levels --mesh /nonexistent/m.off --refinements 1" + out, "/nonexistent/m.off", dir, 1);
-    // An output directory that does not exist: refused before any work.
-    const Run r = run(cap + " --sizes 0.5,0.4 --output /nonexistent-dir/s");
+    // An output path below a plain file: refused before any work.
+    { std::ofstream(dir / "plain") << "x"; }
+    const Run r = run(cap + " --sizes 0.5,0.4 --output " + (dir / "plain" / "s").string());
     CHECK(r.status == 1);
-    CHECK(r.err.find("output directory does not exist") != std::string::npos);
+    CHECK(r.err.find("plain: not a directory") != std::string::npos);
     fs::remove_all(dir);
 }
 

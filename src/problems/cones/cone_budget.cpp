@@ -768,6 +768,12 @@ GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBa
             st.rms_u = rms_log_scale(problem, re.configuration.fields);
             st.absolute_angle = re.configuration.absolute_angle;
             st.accepted = keep(st.cones, st.rms_u);
+            // As in the exact model (RemovalModel::cheapest): no removal may leave a cone without a
+            // cone angle (defect ≥ 2π) that had one.
+            if (unusable_cones(re.configuration.cones).size() > unusable_cones(cur.configuration.cones).size()) {
+                st.accepted = false;
+                st.note = "a cone's angle defect would reach 2π";
+            }
             st.seconds = since(t0);
             if (!st.accepted && k > 1) st.note = "batch too large: one at a time from here";
             steps.push_back(st);

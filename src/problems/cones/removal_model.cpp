@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <unordered_map>
 
@@ -181,10 +182,25 @@ std::vector<int> RemovalModel::cheapest_removals(int count) const {
         rise[i] = x_[k] * x_[k] / (2 * pii);
         order.push_back(static_cast<int>(i));
     }
-    const int t = std::min<int>(count, static_cast<int>(order.size()));
-    std::partial_sort(order.begin(), order.begin() + t, order.end(), [&](int a, int b) { return rise[a] < rise[b]; });
-    order.resize(t);
-    return order;
+    std::sort(order.begin(), order.end(), [&](int a, int b) { return rise[a] < rise[b]; });
+    // A removal whose re-optimised angles leave some other cone without a cone angle is no
+    // removal a flattening can use (elephant --cones 8 once ended with a defect of 6.33 > 2π).
+    std::vector<int> out;
+    for (int i : order) {
+        if (static_cast<int>(out.size()) >= count) break;
+        const int k = row(cone_slot_[i]);
+        const double step = x_[k] / kkt_inv_(k, k);
+        bool usable = true;
+        for (int c : cone_slot_)
+            if (row(c) != k && !keeps_cone_angle(x_[row(c)] - kkt_inv_(row(c), k) * step, x_[row(c)])) usable = false;
+        if (usable) out.push_back(i);
+    }
+    return out;
+}
+
+bool RemovalModel::keeps_cone_angle(double angle, double before) {
+    constexpr double full_turn = 2 * std::numbers::pi;
+    return angle < full_turn || before >= full_turn;
 }
 
 void RemovalModel::remove(int index) {
@@ -275,8 +291,13 @@ RemovalModel::Addition RemovalModel::best_addition(const Eigen::MatrixXd& inv, c
         const fem::Vector v = inv * cj;
         const double sj = z.dot(wz) - cj.dot(v);
         if (!(sj > 1e-12 * z.dot(wz))) continue;
-        const double drop = gain[j] * gain[j] / (2 * sj);
-        if (drop > best.drop) best = Addition{j, drop, gain[j] / sj, sj, z, v};
+        const double drop = gain[j] * gain[j] / (2 * sj), angle = gain[j] / sj;
+        if (!(drop > best.drop)) continue;
+        // No cone may lose its cone angle (defect ≥ 2π) by the addition, the new one included.
+        bool usable = keeps_cone_angle(angle, 0.0);
+        for (int c : cone_slot_)
+            if (c != free_slot && !keeps_cone_angle(x[row(c)] - v[row(c)] * angle, x_[row(c)])) usable = false;
+        if (usable) best = Addition{j, drop, angle, sj, z, v};
     }
     return best;
 }

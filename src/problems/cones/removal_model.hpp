@@ -44,9 +44,11 @@ public:
 
     int cones() const { return static_cast<int>(cone_slot_.size()); }
     std::vector<int> cone_vertices() const;
-    // Index (into cone_vertices()) of the cone whose removal raises the energy least.
+    // Index (into cone_vertices()) of the cone whose removal raises the energy least (−1: none).
+    // Removals, moves and additions never give a cone an angle defect ≥ 2π (a cone angle ≤ 0,
+    // which no flattening realises) unless it had one before.
     int cheapest() const;
-    // Indices of the `count` cheapest removals, cheapest first.
+    // Indices of the `count` cheapest such removals, cheapest first.
     std::vector<int> cheapest_removals(int count) const;
     void remove(int index);
     // rms_u() if cone `index` were removed. With unit distortion weights RMS u = √(2·energy)
@@ -66,6 +68,8 @@ public:
     fem::Vector engine_mu() const;
 
 private:
+    // Whether a cone of angle defect `angle` (which had `before`) still has a cone angle.
+    static bool keeps_cone_angle(double angle, double before);
     using Factor = Eigen::CholmodDecomposition<control::SparseMatrix, Eigen::Lower>;
     fem::Vector state() const { return state(mu()); }
     fem::Vector state(const fem::Vector& mu) const;
