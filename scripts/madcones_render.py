@@ -24,6 +24,13 @@ import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
 
+
+def version_text(prog):
+    """What --version prints; the build fills in the version and git commit."""
+    import matplotlib
+    return "%s @PROJECT_VERSION@ (git @MADCONES_GIT_HASH@)\nPython %s, numpy %s, h5py %s, matplotlib %s" % (
+        prog, sys.version.split()[0], np.__version__, h5py.__version__, matplotlib.__version__)
+
 def view_frame(positions):
     """Orthonormal camera frame from the principal axes: look along the smallest one."""
     centred = positions - positions.mean(axis=0)
@@ -167,7 +174,9 @@ def render_budget(f, path, dpi=110):
 
 
 def main(argv):
-    ap = argparse.ArgumentParser(prog="madcones-render", description=__doc__.split("\n\n")[0])
+    ap = argparse.ArgumentParser(prog="madcones-render", description=__doc__.split("\n\n")[0],
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--version", action="version", version=version_text("madcones-render"))
     ap.add_argument("results", help="madcones results file (.h5)")
     ap.add_argument("--output", help="output prefix (default: results file without .h5)")
     ap.add_argument("--field", default="final_log_scale_factor",

@@ -33,6 +33,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
+
+def version_text(prog):
+    """What --version prints; the build fills in the version and git commit."""
+    import matplotlib
+    return "%s @PROJECT_VERSION@ (git @MADCONES_GIT_HASH@)\nPython %s, numpy %s, h5py %s, matplotlib %s" % (
+        prog, sys.version.split()[0], np.__version__, h5py.__version__, matplotlib.__version__)
+
 def fit_rate(h, x):
     """Least-squares p, C of |x_k − x_{k+1}| = C h_k^p (as the C++ side computes it)."""
     d = np.abs(np.diff(x))
@@ -210,12 +217,14 @@ def plot_regularizers(f, s, path):
 
 
 def main():
-    ap = argparse.ArgumentParser(description="plots of a madcones-study file")
-    ap.add_argument("study")
-    ap.add_argument("--iterations-png")
-    ap.add_argument("--energy-png")
-    ap.add_argument("--cones-png")
-    ap.add_argument("--regularizers-png")
+    ap = argparse.ArgumentParser(prog="madcones-study-plot", description="plots of a madcones-study file (doc/study.md)",
+                                 formatter_class=argparse.RawTextHelpFormatter)
+    ap.add_argument("--version", action="version", version=version_text("madcones-study-plot"))
+    ap.add_argument("study", help="study file written by madcones-study --output PREFIX (PREFIX.h5)")
+    ap.add_argument("--iterations-png", help="levels: path of the iteration-count plot (default: PREFIX.iterations.png)")
+    ap.add_argument("--energy-png", help="levels: path of the energy-convergence plot (default: PREFIX.energy.png)")
+    ap.add_argument("--cones-png", help="lambda: path of the cones-against-λ plot (default: PREFIX.cones.png)")
+    ap.add_argument("--regularizers-png", help="regularizers: path of the support picture (default: PREFIX.regularizers.png)")
     a = ap.parse_args()
     base = a.study[:-3] if a.study.endswith(".h5") else a.study
     with h5py.File(a.study, "r") as f:

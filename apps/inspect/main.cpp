@@ -5,6 +5,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "apps/common/version_text.hpp"
 #include "io/hdf5_file.hpp"
 
 using namespace madcones;
@@ -75,6 +76,7 @@ int main(int argc, char** argv) {
     size_t cone_limit = 20;
     CLI::App cli{"madcones-inspect: summary and Newton history of a madcones results file", "madcones-inspect"};
     cli.footer("Example:\n  madcones cow.off --output out/cow && madcones-inspect out/cow.h5");
+    cli.set_version_flag("--version", app::version_text("madcones-inspect"), "print the version, git commit and library versions");
     cli.add_option("results", path, "results file written by madcones --output PREFIX (PREFIX.h5)")->required();
     cli.add_flag("--no-history", no_history, "omit the per-iteration history table");
     cli.add_option("--cones", cone_limit, "list at most this many cones per set")->capture_default_str();

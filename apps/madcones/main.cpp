@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "apps/common/cli_util.hpp"
+#include "apps/common/version_text.hpp"
 #include "apps/common/interrupts.hpp"
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
@@ -37,7 +38,13 @@ int main(int argc, char** argv) {
         "  madcones spot.obj --max-rms-u 0.2         fewest cones with RMS log scale factor ≤ 0.2\n"
         "  madcones spot.obj --cones 16 --output out/spot   least distortion with at most 16 cones\n"
         "λ is posed on the mesh scaled to unit area; energies are reported there too.\n"
-        "Cone angles are angle defects φ in radians (positive: the flattening's cone angle 2π − φ).");
+        "Cone angles are angle defects φ in radians (positive: the flattening's cone angle 2π − φ).\n"
+        "Vertex indices (cone file, JSON, --free-cones, per-vertex files) are those of the mesh file.\n"
+        "Exit status: 0 success; 1 error (unreadable or invalid mesh or file, infeasible constraints, …);\n"
+        "2 invalid options; 3 the solver did not converge (results still written, flagged);\n"
+        "4 a budget could not be met (the closest candidate written); 130/143 interrupted by\n"
+        "SIGINT/SIGTERM (no output files left).");
+    cli.set_version_flag("--version", app::version_text("madcones"), "print madcones' version, git commit and library versions");
     cli.add_option("input", o.input, "mesh file (.obj .off .ply .stl .msh)")->required();
     auto* lambda_opt =
         cli.add_option("-l,--lambda", o.lambda,
@@ -151,6 +158,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return cli.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return cli.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "madcones: error: " << e.what() << " (see madcones --help)\n";

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "apps/common/cli_util.hpp"
+#include "apps/common/version_text.hpp"
 #include "apps/madcones/shell.hpp"
 #include "control/backend_factory.hpp"
 #include "control/petsc_session.hpp"
@@ -353,6 +354,7 @@ int main(int argc, char** argv) {
     LevelsOptions lo;
 
     CLI::App cli{"madcones-study: research workflows over the madcones cone solver.", "madcones-study"};
+    cli.set_version_flag("--version", app::version_text("madcones-study"), "print the version, git commit and library versions");
     cli.require_subcommand(1);
     cli.footer("Run 'madcones-study MODE --help' for the options of a mode (doc/study.md).");
     CLI::App* levels = cli.add_subcommand("levels", "mesh-independence study: the same problem on finer and finer meshes");
@@ -438,6 +440,8 @@ int main(int argc, char** argv) {
     } catch (const CLI::CallForHelp& e) {
         return cli.exit(e);
     } catch (const CLI::CallForAllHelp& e) {
+        return cli.exit(e);
+    } catch (const CLI::CallForVersion& e) {
         return cli.exit(e);
     } catch (const CLI::ParseError& e) {
         std::cerr << "madcones-study: error: " << e.what() << " (see madcones-study --help)\n";

@@ -172,9 +172,24 @@ TEST_CASE("an output prefix in directories that do not exist yet creates them, l
     for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt"}) CHECK(fs::exists(prefix + ext));
 }
 
-TEST_CASE("help lists the options and examples", "[app]") {
+TEST_CASE("help lists the options, examples and exit codes", "[app]") {
     const Run r = run("--help");
     CHECK(r.status == 0);
-    for (const char* s : {"--lambda", "--variant", "--steps", "--backend", "--output", "--json", "--quiet", "Examples"})
+    for (const char* s : {"--lambda", "--variant", "--steps", "--backend", "--output", "--json", "--quiet", "--version", "Examples",
+                          "Exit status: 0 success", "3 the solver did not converge", "130/143 interrupted"})
         CHECK(r.out.find(s) != std::string::npos);
+}
+
+TEST_CASE("every app answers --version with madcones' version, the git commit and its libraries", "[app]") {
+    const fs::path bin = fs::path(MADCONES_APP).parent_path();
+    for (const char* app : {"madcones", "madcones-inspect", "madcones-study", "madcones-render", "madcones-study-plot"}) {
+        INFO(app);
+        const Run r = madcones::test::run_command((bin / app).string(), "--version");
+        CHECK(r.status == 0);
+        CHECK(r.out.rfind(std::string(app) + " 0.", 0) == 0);
+        CHECK(r.out.find("(git ") != std::string::npos);
+        const bool python = std::string(app) == "madcones-render" || std::string(app) == "madcones-study-plot";
+        CHECK(r.out.find(python ? "matplotlib " : "PETSc 3.") != std::string::npos);
+        if (!python) CHECK(r.out.find("OpenMesh 9.") != std::string::npos);
+    }
 }
