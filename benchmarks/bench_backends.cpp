@@ -1,12 +1,12 @@
 // The cone problem on real meshes with every linear-solver backend in one run, against the
-// lower bound of NOTES §5: one sparse Cholesky factorisation + solve of the Poisson matrix
+// lower bound of conventions.md §5: one sparse Cholesky factorisation + solve of the Poisson matrix
 // (L_II on meshes with boundary, L with one vertex grounded on closed meshes).
 //
 // Per mesh (read, scaled to unit area, problem "auto", λ = 0.5, default schedule N = 10):
 //   1. problems::solve_cones with each backend (cholmod, eigen, petsc serial): linear solves,
 //      convex-solve seconds, seconds inside the backend, post-processing (cone extraction,
 //      merging, re-optimisation), objective and its agreement between backends (and with the
-//      NOTES §4 reference where there is one), time ratio backend / cholmod;
+//      conventions.md §4 reference where there is one), time ratio backend / cholmod;
 //   2. the same solve with an instrumented copy of the CHOLMOD backend, which splits the time
 //      into forming K, symbolic analysis, per-step reduction, numeric factorisation, triangular
 //      solves and recovery, and the engine's own work outside the backend;
@@ -111,7 +111,7 @@ std::vector<fs::path> default_meshes() {
     return out;
 }
 
-// NOTES §4 reference objectives (unit area, lumped mass, λ = 0.5, N = 10).
+// conventions.md §4 reference objectives (unit area, lumped mass, λ = 0.5, N = 10).
 std::optional<double> reference_objective(const std::string& file, double lambda) {
     if (lambda != 0.5) return std::nullopt;
     static const std::map<std::string, double> ref = {
@@ -702,7 +702,7 @@ int main(int argc, char** argv) {
 
     std::printf("\n### Full solves (problems::solve_cones, λ = %g, N = 10)\n\n"
                 "| mesh | triangles | backend | linear solves | convex solve s | in backend s | backend setup s | "
-                "post-processing s | objective | rel. diff vs cholmod | rel. diff vs NOTES §4 | time / cholmod |\n"
+                "post-processing s | objective | rel. diff vs cholmod | rel. diff vs conventions.md §4 | time / cholmod |\n"
                 "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n%s",
                 lambda, t_solve.c_str());
     if (!t_breakdown.empty())

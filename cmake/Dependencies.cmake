@@ -7,7 +7,7 @@ find_package(Catch2 2 REQUIRED)
 find_package(CLI11 REQUIRED)
 
 # PETSc and HDF5 through pkg-config: `hdf5` resolves to the Open MPI flavour, which is the
-# one PETSc itself loads; two HDF5 libraries in one process break (NOTES §6).
+# one PETSc itself loads; two HDF5 libraries in one process break (conventions.md §6).
 pkg_check_modules(PETSC REQUIRED IMPORTED_TARGET PETSc)
 # PETSc's pkg-config file names no MPI include directory or library; MPI::MPI_C adds them.
 find_package(MPI REQUIRED COMPONENTS C)

@@ -16,7 +16,7 @@ packages=(
   build-essential cmake pkg-config   # compiler and build system
   libeigen3-dev                      # sparse/dense linear algebra (fem, control)
   petsc-dev openmpi-bin              # PETSc KSP backend, mpirun for the parallel test
-  libhdf5-openmpi-dev                # HDF5 results; the flavour PETSc itself loads (NOTES §6)
+  libhdf5-openmpi-dev                # HDF5 results; the flavour PETSc itself loads (conventions.md §6)
   libgmsh-dev                        # .msh I/O and generated analytic geometries
   libsuitesparse-dev                 # CHOLMOD (default linear-solver backend)
   libopenblas0-serial                # optimised BLAS/LAPACK under CHOLMOD's supernodal kernels: 2× faster

@@ -1,6 +1,6 @@
 #pragma once
 // PETSc-monitor-style progress lines on stderr, one per Newton iteration (there is no
-// progress-bar library in Debian 12, NOTES §6):
+// progress-bar library in Debian 12, conventions.md §6):
 //   stage I  γ 1.0e-03  it  2  |F| 1.52e-01  A+ 28  A- 0  Δ 5  solve 0.012 s  t 0.41 s
 #include <cstdio>
 

@@ -24,8 +24,10 @@ namespace madcones::app {
 
 namespace {
 
-// "1 cone", "8 cones".
-std::string plural(size_t n, const char* noun) { return std::to_string(n) + " " + noun + (n == 1 ? "" : "s"); }
+// "1 cone", "8 cones"; "1 vertex", "2 vertices".
+std::string plural(size_t n, const char* noun, const char* nouns = nullptr) {
+    return std::to_string(n) + " " + (n == 1 ? noun : nouns ? nouns : std::string(noun) + "s");
+}
 
 // Per-vertex files and vertex indices refer to the mesh file (io::VertexNumbering).
 problems::ConeSettings settings_from(const RunOptions& o, const fem::MeshGeometry& g, const io::VertexNumbering& numbering) {
@@ -58,8 +60,9 @@ void print_summary(std::FILE* out, const RunOptions& o, const fem::SurfaceMesh& 
     const auto& c = r.solve.certificate;
     const double pi = std::numbers::pi;
     std::fprintf(out, "madcones: %s\n", o.input.c_str());
-    std::fprintf(out, "  mesh        %d vertices, %d triangles, χ = %d, genus %d, %zu boundary loop(s)\n", mesh.num_vertices(),
-                mesh.num_triangles(), top.euler_characteristic(), top.genus(), top.boundary_loops().size());
+    std::fprintf(out, "  mesh        %s, %s, χ = %d, genus %d, %s\n", plural(mesh.num_vertices(), "vertex", "vertices").c_str(),
+                 plural(mesh.num_triangles(), "triangle").c_str(), top.euler_characteristic(), top.genus(),
+                 plural(top.boundary_loops().size(), "boundary loop").c_str());
     std::fprintf(out, "  problem     variant %s, λ = %g (unit-area mesh), backend %s\n", r.variant.c_str(), r.lambda,
                 r.solve.backend.c_str());
     std::fprintf(out, "  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",

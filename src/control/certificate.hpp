@@ -1,6 +1,6 @@
 #pragma once
 // Optimality certificate of a solve: primal value, pre-dual value at a dual-feasible point,
-// and the duality gap in the stable form of NOTES §2,
+// and the duality gap in the stable form of conventions.md §2,
 //     gap = Σ_i [r_i(μ_i) + r_i*(φ_i) − μ_i φ_i]  +  r_stateᵀ φ  +  ½ r_adjointᵀ W⁻¹ r_adjoint,
 // which equals primal − dual identically (derivation in doc/engine.md) but sums small
 // non-negative terms instead of subtracting two large numbers. A gap of zero proves global

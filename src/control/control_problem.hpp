@@ -9,13 +9,13 @@
 // separable convex regularizer (control/regularizer.hpp). A is square and may be singular
 // with a one-dimensional kernel spanned by a positive vector z (a closed surface: A = L,
 // z = 1), which the problem must then declare: the engine treats that mode explicitly
-// (NOTES §3), and optimality fixes the state's component along z by zᵀW(u − y_d) = 0.
+// (conventions.md §3), and optimality fixes the state's component along z by zᵀW(u − y_d) = 0.
 //
 // Boundary controls are not a separate mechanism: a boundary variant poses A over all
 // vertices and puts the boundary data (Neumann data) into μ at boundary indices, priced by
 // their own per-index regularizer terms (zero cost = optimised freely).
 //
-// With lumped W the pre-dual (NOTES §2) is the bound-constrained QP
+// With lumped W the pre-dual (conventions.md §2) is the bound-constrained QP
 //     max_φ  gᵀφ − ½ φᵀ K φ − R*(Bᵀφ),   K = A W⁻¹ Aᵀ,  g = f − A y_d,
 // with u = y_d + W⁻¹ Aᵀ φ and (B = I) μ = g − K φ. The control sees φ through ψ = Bᵀφ.
 #include <memory>

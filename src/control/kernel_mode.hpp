@@ -1,5 +1,5 @@
 #pragma once
-// The kernel mode of a singular state operator (closed surfaces, NOTES §3).
+// The kernel mode of a singular state operator (closed surfaces, conventions.md §3).
 //
 // If A z = Aᵀz = 0 then φ ↦ φ + c z leaves the state u and the equations' linear parts
 // unchanged, and zᵀ of the state equation reads zᵀμ = zᵀf (for cones: total angle = 2πχ,

@@ -1,5 +1,5 @@
 #pragma once
-// Backend "lowrank": every Newton step from ONE sparse Cholesky factorisation of A (NOTES §2:
+// Backend "lowrank": every Newton step from ONE sparse Cholesky factorisation of A (conventions.md §2:
 // K⁻¹ = A⁻¹ W A⁻¹ for K = A W⁻¹ A, A symmetric), instead of a numeric factorisation of the much
 // denser K per step.
 //

@@ -1,5 +1,5 @@
 #pragma once
-// Reduction of the Newton system (newton_system.hpp) to one SPD system in δφ, NOTES §2:
+// Reduction of the Newton system (newton_system.hpp) to one SPD system in δφ, conventions.md §2:
 //
 //     (K + diag(b/a)) δφ = t + r_control/a   on indices with a > 0,
 //     δφ_i = r_control_i / b_i               on indices with a = 0 (fixed),

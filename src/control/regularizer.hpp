@@ -44,7 +44,7 @@ public:
     double total_value(const Vector& mu) const;
     double total_conjugate(const Vector& phi) const;
     // Fenchel–Young gap Σ r_i(μ_i) + r_i*(φ_i) − μ_i φ_i ≥ 0, summed term by term so that no
-    // large numbers cancel; it is the duality gap when the state equations hold (NOTES §2).
+    // large numbers cancel; it is the duality gap when the state equations hold (conventions.md §2).
     double fenchel_young_gap(const Vector& mu, const Vector& phi) const;
 };
 

@@ -96,7 +96,7 @@ public:
             s.a = Vector::Ones(n) - e.slope;
             s.b = e.slope;
         }
-        // Kernel mode (NOTES §3): with no index free to move, φ's component along z is not
+        // Kernel mode (conventions.md §3): with no index free to move, φ's component along z is not
         // determined by the linearisation. Fix it at one index; the kernel line search (Stage I)
         // or the next active set (Stage II) then determines it.
         if (p_.kernel && (s.b.array() == 0.0).all()) {

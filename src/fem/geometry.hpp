@@ -57,7 +57,7 @@ private:
 };
 
 // Rescales positions about the centroid so that the total area is 1 (λ is posed on the
-// unit-area mesh, NOTES §1). Returns the length scale s applied (area scales by s²).
+// unit-area mesh, conventions.md §1). Returns the length scale s applied (area scales by s²).
 double normalize_to_unit_area(SurfaceMesh& mesh);
 
 }  // namespace madcones::fem

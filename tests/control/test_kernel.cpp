@@ -1,4 +1,4 @@
-// Singular state operator with a kernel (closed 1-D ring Laplacian, z = 1; NOTES §3):
+// Singular state operator with a kernel (closed 1-D ring Laplacian, z = 1; conventions.md §3):
 // solves that need cones and solves where no cone is optimal, the balance of the kernel mode,
 // and invariance under cyclic relabelling of the indices.
 #include <catch2/catch.hpp>

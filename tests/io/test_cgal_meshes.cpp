@@ -1,6 +1,6 @@
 // Every OFF mesh shipped with libcgal-demo either loads or is rejected with a
 // MeshInputError -- never a crash or another exception -- and the reference meshes of
-// NOTES.md section 4 load with the expected vertex count and Euler characteristic.
+// conventions.md §4 load with the expected vertex count and Euler characteristic.
 // Runs only when CMake was given -DMADCONES_CGAL_MESHES=<unpacked data/meshes>.
 #include <catch2/catch.hpp>
 
@@ -51,7 +51,7 @@ TEST_CASE("reference CGAL meshes load with the expected size and topology", "[io
         WARN("MADCONES_CGAL_MESHES not set; skipped");
         return;
     }
-    // name -> (vertices, Euler characteristic), NOTES.md section 4, plus knot1.off (a
+    // name -> (vertices, Euler characteristic), conventions.md §4, plus knot1.off (a
     // genus-1 knot; knot2.off is two linked knots and correctly rejected as 2 components).
     const std::map<std::string, std::pair<int, int>> expected = {
         {"cow.off", {2904, 2}},      {"bull.off", {6200, 2}},      {"homer.off", {4930, 2}},

@@ -1,4 +1,4 @@
-// The reference values of NOTES §4 (an independent implementation; unit area, lumped mass,
+// The reference values of conventions.md §4 (an independent implementation; unit area, lumped mass,
 // λ = 0.5 unless stated, N = 10; boundary meshes with u = 0 on the boundary), to ≥ 8
 // significant digits, with the certificate of every solve.
 #include <numbers>
@@ -11,7 +11,7 @@
 
 using namespace madcones;
 
-TEST_CASE("NOTES §4 reference objectives, energies, cone counts and total angles", "[cones][reference]") {
+TEST_CASE("conventions.md §4 reference objectives, energies, cone counts and total angles", "[cones][reference]") {
     struct Row {
         const char* mesh;
         double lambda, objective, energy;

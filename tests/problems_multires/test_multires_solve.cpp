@@ -142,6 +142,6 @@ TEST_CASE("multires convenience entry point poses the variant on the mesh", "[mu
     const problems::ConeResult multi =
         problems::solve_cones_multires("closed", mesh->mesh, {}, *backend, {}, 2, &report);
     CHECK(multi.solve.converged);
-    CHECK(std::abs(multi.objective() - 8.1705759129) < 1e-8);  // NOTES §4
+    CHECK(std::abs(multi.objective() - 8.1705759129) < 1e-8);  // conventions.md §4
     CHECK(report.levels.size() == 2);
 }

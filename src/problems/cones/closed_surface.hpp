@@ -1,7 +1,7 @@
 #pragma once
 // Cones on a closed surface of any genus: A = L (singular, kernel = constants, declared to
 // the engine), W = M, f = Ω, a cone site at every vertex. Gauss–Bonnet Σμ = 2πχ is the
-// kernel balance the engine enforces explicitly (NOTES §3).
+// kernel balance the engine enforces explicitly (conventions.md §3).
 #include "problems/cones/cone_problem.hpp"
 
 namespace madcones::problems {

@@ -1,7 +1,7 @@
 #pragma once
 // Cone lists as plain text, readable by CEPS-style tools: one cone per line,
 // "vertex_index angle_defect_radians", '#' header lines stating the index base, the mesh
-// file and λ (NOTES §6: tools in the wild disagree on the base, so it is always stated).
+// file and λ (conventions.md §6: tools in the wild disagree on the base, so it is always stated).
 #include <filesystem>
 #include <string>
 #include <vector>

@@ -8,7 +8,7 @@
 // the Neumann, polygonal and convex variants). Cone extraction, merging and re-optimisation
 // (cone_solver.hpp) work on this map and so serve every variant alike.
 //
-// Sign convention (NOTES §1): the engine's u is the paper's u, which is MINUS the usual log
+// Sign convention (conventions.md §1): the engine's u is the paper's u, which is MINUS the usual log
 // scale factor: the flattened metric is e^{2ũ} g with ũ = −u. ConeFields exports both.
 #include <memory>
 #include <string>

@@ -8,7 +8,7 @@
 namespace madcones::problems {
 
 struct ConeSettings {
-    // Sparsity weight, posed on the unit-area mesh (NOTES §1): default 1/2, useful 0.1–1.
+    // Sparsity weight, posed on the unit-area mesh (conventions.md §1): default 1/2, useful 0.1–1.
     double lambda = 0.5;
     // w_E: per-vertex weight of the distortion energy (empty: 1). Zero entries exclude a
     // vertex from the energy (region U_E).

@@ -28,7 +28,7 @@ ConeFields DirichletCones::fields(const fem::Vector& u, const fem::Vector& phi, 
     out.log_scale = -out.u;
     out.phi = partition_.assemble(phi, fem::Vector::Zero(nb));
     out.mu = partition_.assemble(mu, fem::Vector::Zero(nb));
-    // Geodesic curvature of the flattened boundary: k − (L u)_B (NOTES §1 sign convention).
+    // Geodesic curvature of the flattened boundary: k − (L u)_B (conventions.md §1 sign convention).
     const fem::Vector kB = partition_.restrict_boundary(geometry_.geodesic_curvature()) - (L_.BI * u + L_.BB * b_);
     out.boundary_curvature = partition_.assemble(fem::Vector::Zero(partition_.num_interior()), kB);
     out.energy = 0.5 * u.dot(problem_.W.cwiseProduct(u)) + 0.5 * b_.dot(W_B_.cwiseProduct(b_));

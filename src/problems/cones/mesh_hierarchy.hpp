@@ -6,7 +6,7 @@
 // every level to the next finer one.
 //
 // Levels are ordered coarsest first; the last level is the input mesh itself. Every level's
-// mesh is on unit area (λ is posed there, NOTES §1): coarse levels are rescaled about their
+// mesh is on unit area (λ is posed there, conventions.md §1): coarse levels are rescaled about their
 // centroid after the transfer operators were built from the unscaled positions.
 #include <memory>
 #include <string>
