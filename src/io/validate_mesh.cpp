@@ -1,10 +1,13 @@
 #include "io/validate_mesh.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdint>
 #include <numeric>
 #include <optional>
 #include <sstream>
+#include <unordered_map>
 
 #include "fem/topology.hpp"
 #include "io/mesh_error.hpp"
@@ -178,6 +181,88 @@ std::optional<std::string> structural_problem(const Work& w) {
 
 // --- step 2 ----------------------------------------------------------------------------
 
+// Flips triangles (swapping two of their vertex indices, nothing else) so that the two
+// triangles at every edge traverse it in opposite directions; in each connected piece the
+// orientation most triangles already have is kept. Returns how many were flipped, or −1
+// (and changes nothing) if some edge has more than two triangles or a piece is not
+// orientable — step 3 then reports the defect itself. A traversal of the face adjacency;
+// written here because the check must run on the raw face list before any halfedge
+// structure exists (OpenMesh would refuse or split such faces while reading).
+int orient_consistently(Work& w) {
+    const int m = w.num_triangles();
+    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
+    std::unordered_map<std::uint64_t, std::array<int, 2>> faces_at;  // edge → its triangles (−1: none)
+    faces_at.reserve(static_cast<size_t>(3 * m));
+    for (int t = 0; t < m; ++t)
+        for (int c = 0; c < 3; ++c) {
+            auto [it, fresh] = faces_at.try_emplace(key(w.triangles(t, c), w.triangles(t, (c + 1) % 3)), std::array<int, 2>{t, -1});
+            if (fresh) continue;
+            if (it->second[1] >= 0) return -1;
+            it->second[1] = t;
+        }
+    // +1 if triangle t traverses a → b, −1 if b → a.
+    auto direction = [&w](int t, int a, int b) {
+        for (int c = 0; c < 3; ++c)
+            if (w.triangles(t, c) == a) return w.triangles(t, (c + 1) % 3) == b ? 1 : -1;
+        return 0;
+    };
+    std::vector<int> flip(m, -1);
+    int flipped = 0;
+    for (int seed = 0; seed < m; ++seed) {
+        if (flip[seed] >= 0) continue;
+        std::vector<int> piece{seed};
+        flip[seed] = 0;
+        for (size_t q = 0; q < piece.size(); ++q) {
+            const int t = piece[q];
+            for (int c = 0; c < 3; ++c) {
+                const int a = w.triangles(t, c), b = w.triangles(t, (c + 1) % 3);
+                const auto& pair = faces_at.at(key(a, b));
+                const int s = pair[0] == t ? pair[1] : pair[0];
+                if (s < 0) continue;
+                // Consistent after flipping: opposite directions, so equal ones need one flip.
+                const int want = flip[t] ^ (direction(t, a, b) == direction(s, a, b) ? 1 : 0);
+                if (flip[s] < 0) {
+                    flip[s] = want;
+                    piece.push_back(s);
+                } else if (flip[s] != want) {
+                    return -1;  // a Möbius-like piece
+                }
+            }
+        }
+        int ones = 0;
+        for (int t : piece) ones += flip[t];
+        const bool invert = 2 * ones > static_cast<int>(piece.size());
+        for (int t : piece) {
+            flip[t] ^= invert ? 1 : 0;
+            flipped += flip[t];
+        }
+    }
+    for (int t = 0; t < m; ++t)
+        if (flip[t]) std::swap(w.triangles(t, 1), w.triangles(t, 2));
+    return flipped;
+}
+
+// The structural check of a mesh whose orientation may still be repaired.
+std::optional<std::string> structural_problem_after_orienting(Work w) {
+    orient_consistently(w);
+    return structural_problem(w);
+}
+
+void orient_faces(Work& w, const std::string& source, MeshReadReport& report) {
+    const fem::Triangles before = w.triangles;
+    const int flipped = orient_consistently(w);
+    if (flipped <= 0) return;
+    std::string examples;
+    int listed = 0;
+    std::string last;  // the faces of a triangulated polygon share its label: name it once
+    for (int t = 0; t < w.num_triangles() && listed < 3; ++t)
+        if (w.triangles(t, 1) != before(t, 1) && w.face(t) != last) examples += (listed++ ? ", " : "") + (last = w.face(t));
+    if (flipped > 3) examples += ", ...";
+    report.warnings.push_back(source + ": re-oriented " + std::to_string(flipped) + " of " + std::to_string(w.num_triangles()) +
+                              " faces consistently with their neighbours (" + examples +
+                              "; vertex order reversed, face order and indices kept)");
+}
+
 void remove_unreferenced(Work& w, const std::string& source, MeshReadReport& report) {
     std::vector<char> used(w.num_vertices(), 0);
     for (int t = 0; t < w.num_triangles(); ++t)
@@ -234,13 +319,13 @@ void merge_identical_positions(Work& w, const std::string& source, MeshReadRepor
 
     const std::string what = std::to_string(merged) + (merged == 1 ? " vertex" : " vertices") + " at the same position as another vertex (e.g. " +
                              w.vertex(example) + " and " + w.vertex(rep[example]) + ")";
-    const auto merged_problem = structural_problem(candidate);
+    const auto merged_problem = structural_problem_after_orienting(candidate);
     if (!merged_problem) {
         report.warnings.push_back(source + ": merged " + what);
         w = std::move(candidate);
         return;
     }
-    if (!structural_problem(w)) {
+    if (!structural_problem_after_orienting(w)) {
         report.warnings.push_back(source + ": kept " + what + " unmerged, because merging them would give: " + *merged_problem);
         return;
     }
@@ -302,6 +387,7 @@ fem::SurfaceMesh validate_mesh(RawMesh raw, const std::string& source, MeshReadR
     Work w = make_work(std::move(raw));
     remove_unreferenced(w, source, report);
     merge_identical_positions(w, source, report);
+    orient_faces(w, source, report);
     if (auto problem = structural_problem(w)) throw MeshInputError(source, *problem);
     check_areas(w, source);
     report.input_vertex = w.input_vertex;

@@ -9,9 +9,11 @@
 // Order (each step may assume the previous ones passed):
 //   1. not empty; finite coordinates; indices in range; no repeated index in a triangle
 //   2. repairs, each with a warning: unreferenced vertices removed; vertices at exactly
-//      equal positions merged, but only if the merged mesh passes step 3
+//      equal positions merged, but only if the merged mesh passes step 3; triangles of an
+//      orientable surface flipped to agree with their neighbours (the majority orientation
+//      of each piece kept; face order and vertex indices unchanged)
 //   3. combinatorics (fem::Topology): no duplicate triangles, no non-manifold edge or
-//      vertex, one connected component, orientable, consistently oriented
+//      vertex, one connected component, orientable
 //   4. geometry: no triangle with area <= 1e-14 * (bounding-box diagonal)^2
 #include <string>
 

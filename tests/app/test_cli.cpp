@@ -148,6 +148,10 @@ TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[
     // Mesh problems name the file.
     expect_refusal("/nonexistent/mesh.off" + out, "/nonexistent/mesh.off", dir);
     expect_refusal(mesh("knot2.off") + out, "connected components", dir);
+    // Meshes with no interior vertex (a single triangle, a quad, …) have no Dirichlet problem.
+    for (const char* flat : {"triangle.off", "quad.off", "in.off", "triangular_hole.off", "mesh_with_colors.off"})
+        expect_refusal(mesh(flat) + out, std::string(flat) + ": every vertex lies on the boundary", dir);
+    CHECK(run(mesh("triangle.off") + " -q --variant neumann").status == 0);
     // Output paths are checked before any work: a directory instead of a prefix is a usage
     // error (exit 2), a path below a plain file cannot be created (exit 1).
     expect_refusal(cow + " --output " + dir.string() + "/", "expected a file name prefix", dir);
@@ -161,6 +165,22 @@ TEST_CASE("bad options and inputs: one line, non-zero exit, nothing written", "[
     // Infeasible constraints are explained.
     expect_refusal(mesh("elephant.off") + " --positive-cones" + out, "infeasible: Gauss–Bonnet", dir);
     fs::remove(weights);
+}
+
+TEST_CASE("meshes with inconsistently oriented faces are re-oriented and solved", "[app]") {
+    // libcgal-demo ships shuffled copies of closed meshes and a CAD model (boeing.off) whose
+    // faces disagree in orientation; all are orientable.
+    for (const char* name : {"cube-shuffled.off", "tet-shuffled.off", "oblong-shuffled.off", "blobby-shuffled.off", "boeing.off"}) {
+        INFO(name);
+        const Run r = run(mesh(name) + " --json -q");
+        INFO(r.err);
+        REQUIRE(r.status == 0);
+        CHECK(r.err.find(std::string(name) + ": re-oriented ") != std::string::npos);
+        CHECK(r.out.find("\"converged\": true") != std::string::npos);
+    }
+    // The cube's optimum is unaffected by the shuffling: a cone of π/2 at each corner, energy 0.
+    const Run cube = run(mesh("cube-shuffled.off") + " --json -q");
+    CHECK(cube.out.find("\"cones_final\": 8") != std::string::npos);
 }
 
 TEST_CASE("an output prefix in directories that do not exist yet creates them, like mkdir -p", "[app]") {

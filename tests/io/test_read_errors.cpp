@@ -72,14 +72,6 @@ TEST_CASE("several connected components are counted", "[io]") {
     require_error_in(dir, "two", two, all_formats, [](Format f) { return same("2 connected components", f); });
 }
 
-TEST_CASE("inconsistent orientation names an edge", "[io]") {
-    TempDir dir;
-    const Soup flipped{square().vertices, {{0, 1, 2}, {2, 0, 3}}};
-    require_error_in(dir, "flipped", flipped, all_formats, [](Format f) -> std::vector<std::string> {
-        return {"inconsistent orientation", f == Format::obj ? "edge (1, 3)" : f == Format::msh ? "edge (7, 27)" : "edge (0, 2)"};
-    });
-}
-
 TEST_CASE("non-orientable surface (Moebius strip) is recognised", "[io]") {
     TempDir dir;
     Soup mobius;

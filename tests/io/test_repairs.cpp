@@ -55,6 +55,39 @@ TEST_CASE("unreferenced vertices are removed with a warning", "[io]") {
     }
 }
 
+TEST_CASE("inconsistently oriented faces of an orientable surface are flipped with a warning", "[io]") {
+    TempDir dir;
+    Soup s = tetrahedron();
+    std::swap(s.faces[2][1], s.faces[2][2]);  // face 2 now disagrees with its three neighbours
+    for (Format f : {Format::off, Format::obj, Format::ply_ascii, Format::ply_binary, Format::msh}) {
+        INFO(name_of(f));
+        const auto path = dir / (std::string("flipped") + extension_of(f));
+        write_bytes(path, encode(s, f));
+        MeshReadReport report;
+        const auto mesh = read_mesh(path, &report);
+        require_valid_tetrahedron(mesh);
+        REQUIRE(report.warnings.size() == 1);
+        INFO(report.warnings[0]);
+        CHECK(contains(report.warnings[0], path.string() + ": re-oriented 1 of 4 faces consistently"));
+        // The majority orientation is kept: only face 2 is reversed; order and indices stay.
+        const Soup expected = tetrahedron();
+        for (int t = 0; t < 4; ++t)
+            for (int c = 0; c < 3; ++c) CHECK(mesh.triangles(t, c) == expected.faces[t][c]);
+        CHECK(report.input_vertex == std::vector<int>{0, 1, 2, 3});
+    }
+    // Two faces that disagree: the first one's orientation wins the tie.
+    const Soup square_flipped{square().vertices, {{0, 1, 2}, {2, 0, 3}}};
+    write_bytes(dir / "square.off", encode(square_flipped, Format::off));
+    MeshReadReport report;
+    const auto mesh = read_mesh(dir / "square.off", &report);
+    REQUIRE(report.warnings.size() == 1);
+    CHECK(contains(report.warnings[0], "re-oriented 1 of 2 faces"));
+    CHECK(mesh.triangles(0, 1) == 1);
+    CHECK(mesh.triangles(1, 0) == 2);
+    CHECK(mesh.triangles(1, 1) == 3);
+    CHECK(mesh.triangles(1, 2) == 0);
+}
+
 TEST_CASE("vertices at identical positions are merged with a warning", "[io]") {
     TempDir dir;
     Soup s = tetrahedron();

@@ -7,6 +7,12 @@ namespace madcones::problems {
 DirichletCones::DirichletCones(const fem::MeshGeometry& geometry, ConeSettings settings, fem::Vector boundary_values)
     : ConeProblem(geometry, std::move(settings)), partition_(geometry.topology()) {
     if (partition_.num_boundary() == 0) throw std::invalid_argument("the Dirichlet variant needs a mesh with boundary");
+    // With u fixed on the boundary and no vertex inside, nothing is left to optimise (the
+    // optimum is trivially u = b, no cones); the free-boundary variants still have a problem.
+    if (partition_.num_interior() == 0)
+        throw std::invalid_argument("every vertex lies on the boundary: with u fixed there (variant dirichlet) there is nothing "
+                                    "to optimise and no place for a cone; use --variant neumann or optimal-dirichlet to "
+                                    "optimise the boundary's shape instead");
     const int n = geometry.mesh().num_vertices();
     if (boundary_values.size() && boundary_values.size() != n)
         throw std::invalid_argument("boundary values need one entry per vertex");
