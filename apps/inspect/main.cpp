@@ -47,6 +47,41 @@ void print_cones(const io::Hdf5File& f, const std::string& table, size_t limit) 
     if (v.size() > limit) std::printf("  … %zu more\n", v.size() - limit);
 }
 
+// Which tiny clusters of raw cones became one cone (cones.md, "When a cluster is merged").
+void print_clusters(const io::Hdf5File& f) {
+    const Eigen::VectorXi offsets = f.read_vector_int("/cones/clusters/offsets");
+    const Eigen::VectorXi merged = f.read_vector_int("/cones/clusters/merged");
+    const Eigen::VectorXi site = f.read_vector_int("/cones/clusters/merged_vertex");
+    const Eigen::VectorXd radius = f.read_vector("/cones/clusters/radius");
+    int several = 0, joined = 0;
+    for (Eigen::Index k = 0; k < merged.size(); ++k)
+        if (offsets[k + 1] - offsets[k] > 1) ++several, joined += merged[k];
+    std::printf("clusters: %d of several raw cones, %d merged, %d kept apart\n", several, joined, several - joined);
+    for (Eigen::Index k = 0; k < merged.size(); ++k)
+        if (offsets[k + 1] - offsets[k] > 1)
+            std::printf("  %3d cones at vertex %8d  radius %.4f  %s\n", offsets[k + 1] - offsets[k], site[k], radius[k],
+                        merged[k] ? "merged" : "kept apart");
+}
+
+// A --max-rms-u / --cones run: the budget, whether it was met, the winner and why.
+void print_budget(const io::Hdf5File& f) {
+    std::printf("budget\n");
+    for (const char* a : {"kind", "bound", "met", "final_cones", "final_rms_u", "winner", "winner_origin", "winner_lambda",
+                          "winner_from_greedy", "winner_from_raw_support", "seconds", "reason"})
+        if (f.has_attribute("/budget", a)) std::printf("  %-28s %s\n", a, attr_text(f, "/budget", a).c_str());
+    if (f.exists("/budget/path")) {
+        const auto lambda = f.read_table_column("/budget/path", "lambda");
+        const auto cones = f.read_table_column_int("/budget/path", "final_cones");
+        const auto rms = f.read_table_column("/budget/path", "rms_u");
+        const auto meets = f.read_table_column_int("/budget/path", "meets_budget");
+        std::printf("  candidates (%zu)\n  %5s %11s %6s %9s %s\n", lambda.size(), "row", "lambda", "cones", "RMS u", "within");
+        for (size_t k = 0; k < lambda.size(); ++k)
+            std::printf("  %5zu %11.4e %6d %9.4f %s\n", k, lambda[k], cones[k], rms[k], meets[k] ? "yes" : "no");
+    }
+    if (f.exists("/budget/greedy"))
+        std::printf("  greedy steps                 %zu\n", f.read_table_column_int("/budget/greedy", "cones").size());
+}
+
 void print_history(const io::Hdf5File& f) {
     const auto stage = f.read_table_column_int("/history", "stage");
     const auto gamma = f.read_table_column("/history", "gamma");
@@ -99,6 +134,11 @@ int main(int argc, char** argv) {
         print_attributes(f, "/energies", "energies");
         print_attributes(f, "/timings", "timings");
         for (const char* t : {"/cones/raw", "/cones/merged", "/cones/final"}) print_cones(f, t, cone_limit);
+        if (f.exists("/cones/clusters/merged")) print_clusters(f);
+        if (f.exists("/budget")) print_budget(f);
+        // Groups of later versions (e.g. /flattening) are listed with their attributes.
+        for (const char* g : {"/flattening"})
+            if (f.exists(g)) print_attributes(f, g, g + 1);
         if (!no_history) print_history(f);
     } catch (const std::exception& e) {
         std::cerr << "madcones-inspect: error: " << e.what() << "\n";

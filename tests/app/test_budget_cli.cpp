@@ -45,6 +45,12 @@ TEST_CASE("max-rms-u run: summary, JSON budget fields, /budget group and the tra
         CHECK(fs::exists(prefix + ext));
     const std::string check = "/usr/bin/python3 " MADCONES_TESTS_DIR "/check_results.py " + prefix + ".h5 " + prefix + ".xdmf";
     CHECK(std::system(check.c_str()) == 0);
+    // The inspector shows the budget, its verdict and winner, and the cluster decisions.
+    const Run inspect = madcones::test::run_command(MADCONES_INSPECT, prefix + ".h5 --no-history");
+    REQUIRE(inspect.status == 0);
+    for (const char* s : {"\nbudget\n", "  kind                         max_rms_u", "  met                          1", "  reason ", "  winner ",
+                          "  candidates (", "clusters: "})
+        CHECK(inspect.out.find(s) != std::string::npos);
     // The cone file holds the budget's answer.
     std::ifstream cones(prefix + ".cones.txt");
     std::string line;
