@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "problems/cones/cone_budget.hpp"
 #include "problems/cones/cone_merging.hpp"
 
 namespace madcones::app {
@@ -19,18 +20,19 @@ struct RunOptions {
     // Cone budgets (doc/cone-budgets.md): at most one of the two.
     std::optional<double> max_rms_u;  // --max-rms-u R
     std::optional<int> max_cones;     // --cones N
-    double budget_batch = 0.1;        // greedy batch fraction (problems::BudgetOptions)
-    double budget_lambda_factor = 4;  // λ path step
-    bool budget_cold = false;
-    double budget_rich = 8;           // problems::BudgetOptions::rich_factor
-    double budget_rich_rms = 1.0;     // problems::BudgetOptions::rich_rms_factor
-    bool budget_no_reweight = false;  // no iteratively reweighted rounds (problems::BudgetOptions::reweight_rounds = 0)
-    double budget_reweight_epsilon = 0.1;  // problems::BudgetOptions::reweight_epsilon
-    int budget_reweight_rounds = 3;        // problems::BudgetOptions::reweight_rounds
-    int budget_exchange_passes = 3;        // problems::ExchangeOptions::passes
-    int budget_exchange_sites = 4;         // problems::SiteScreening::top
-    int budget_exchange_peaks = 16;        // problems::SiteScreening::peaks
-    bool budget_weakest = false;           // greedy by smallest |angle| instead of the exact removal model
+    // Defaults are the library's own (one declaration each).
+    double budget_batch = problems::BudgetOptions{}.batch_fraction;
+    double budget_lambda_factor = problems::BudgetOptions{}.lambda_factor;  // λ path step
+    bool budget_cold = !problems::BudgetOptions{}.warm_start;
+    double budget_rich = problems::BudgetOptions{}.rich_factor;
+    double budget_rich_rms = problems::BudgetOptions{}.rich_rms_factor;
+    bool budget_no_reweight = false;  // no iteratively reweighted rounds (reweight_rounds = 0)
+    double budget_reweight_epsilon = problems::BudgetOptions{}.reweight_epsilon;
+    int budget_reweight_rounds = problems::BudgetOptions{}.reweight_rounds;
+    int budget_exchange_passes = problems::ExchangeOptions{}.passes;
+    int budget_exchange_sites = problems::SiteScreening{}.top;
+    int budget_exchange_peaks = problems::SiteScreening{}.peaks;
+    bool budget_weakest = !problems::BudgetOptions{}.exact_removal;  // greedy by smallest |angle|
     int steps = 10;               // γ = 10⁰ … 10⁻ˢᵗᵉᵖˢ
     bool stage2_only = false;
     double intermediate_tolerance = 1e-3;  // control::SolverOptions::intermediate_tolerance
