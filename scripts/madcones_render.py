@@ -23,27 +23,28 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 from matplotlib.collections import PolyCollection  # noqa: E402
 
+AXES = {"x": np.array([1.0, 0.0, 0.0]), "y": np.array([0.0, 1.0, 0.0]), "z": np.array([0.0, 0.0, 1.0])}
 
 
 def version_text(prog):
     """What --version prints; the build fills in the version and git commit."""
-    import matplotlib
     return "%s @PROJECT_VERSION@ (git @MADCONES_GIT_HASH@)\nPython %s, numpy %s, h5py %s, matplotlib %s" % (
         prog, sys.version.split()[0], np.__version__, h5py.__version__, matplotlib.__version__)
 
-def view_frame(positions):
-    """Orthonormal camera frame from the principal axes: look along the smallest one."""
+
+def view_frame(positions, up_axis):
+    """Camera frame with the file's up axis pointing up (y for OBJ/OFF/PLY scans, the common
+    convention) and the front view looking along −(the next axis): right = up × depth."""
     centred = positions - positions.mean(axis=0)
-    _, _, vt = np.linalg.svd(centred, full_matrices=False)
-    right, up, depth = vt[0], vt[1], vt[2]
-    if np.dot(np.cross(right, up), depth) < 0:
-        depth = -depth
+    up = AXES[up_axis]
+    depth = AXES[{"x": "z", "y": "z", "z": "y"}[up_axis]] * (-1.0 if up_axis == "z" else 1.0)
+    right = np.cross(up, depth)
     return centred, right, up, depth
 
 
-def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
+def draw_view(ax, centred, tris, values, vmax, cones, dot_scale, frame, flip, title, neutral=False):
     right, up, depth = frame
-    if flip:
+    if flip:  # the back view: turned half way round the up axis
         right, depth = -right, -depth
     x, y, z = centred @ right, centred @ up, centred @ depth
     # Painter's algorithm with Lambert shading: far triangles first.
@@ -52,13 +53,15 @@ def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
     normals /= np.linalg.norm(normals, axis=1, keepdims=True) + 1e-300
     facing = normals @ depth
     order = np.argsort(z[tris].mean(axis=1))
-    cmap = plt.get_cmap("RdBu_r")
-    colour = cmap(0.5 + 0.5 * np.clip(values[tris].mean(axis=1) / vmax, -1, 1))
+    if neutral:
+        colour = np.tile(np.array([0.85, 0.85, 0.85, 1.0]), (len(tris), 1))
+    else:
+        colour = plt.get_cmap("RdBu_r")(0.5 + 0.5 * np.clip(values[tris].mean(axis=1) / vmax, -1, 1))
     shade = 0.35 + 0.65 * np.abs(facing)
     colour[:, :3] *= shade[:, None]
     polys = np.stack([x[tris], y[tris]], axis=-1)[order]
     ax.add_collection(PolyCollection(polys, facecolors=colour[order], edgecolors="none", antialiased=False))
-    # Cones on the visible side: vertex normal towards the viewer and near the front surface.
+    # Cones on the visible side: vertex normal towards the viewer. Never clipped by the axes.
     if len(cones):
         vn = np.zeros_like(centred)
         for k in range(3):
@@ -66,31 +69,67 @@ def draw_view(ax, centred, tris, values, cones, frame, flip, vmax, title):
         vis = cones[(vn[cones["vertex"]] @ depth) > 0]
         if len(vis):
             v = vis["vertex"]
-            size = 250.0 * np.abs(vis["angle"]) / np.pi
+            size = dot_scale * np.abs(vis["angle"]) / np.pi
             col = np.where(vis["angle"] > 0, "#d62728", "#1f77b4")
-            ax.scatter(x[v], y[v], s=size, c=col, edgecolors="black", linewidths=0.6, zorder=3)
+            ax.scatter(x[v], y[v], s=size, c=col, edgecolors="black", linewidths=0.6, zorder=3, clip_on=False)
     ax.set_aspect("equal")
     ax.autoscale_view()
+    ax.margins(0.04)
     ax.set_axis_off()
     ax.set_title(title, fontsize=9)
 
 
-def render_mesh(f, field, path, dpi=110):
+def dot_scale_for(cones):
+    """Dot area per π of |angle|: 250 for a few cones, smaller when many share the picture so
+    that they stay apart, and no dot larger than a cone of 2π at that scale."""
+    n = max(len(cones), 1)
+    return 250.0 / max(1.0, np.sqrt(n / 16.0))
+
+
+def up_axis_of(f, requested):
+    if requested != "auto":
+        return requested
+    # OBJ, OFF and PLY scans are y-up by convention; STL (CAD, 3D printing) and Gmsh are z-up.
+    ext = os.path.splitext(str(f.attrs["input_path"]))[1].lower()
+    return "z" if ext in (".stl", ".msh") else "y"
+
+
+def render_mesh(f, field, path, dpi=110, up="auto"):
     pos = f["/mesh/positions"][...]
     tris = f["/mesh/triangles"][...]
     values = f["/fields/" + field][...]
-    cones = f["/cones/final"][...] if field.startswith("final") else f["/cones/raw"][...]
+    measure = field in ("mu", "final_mu")  # a measure: its atoms as dots on a neutral mesh
+    if measure:
+        nz = np.nonzero(values)[0]
+        cones = np.zeros(len(nz), dtype=[("vertex", "i4"), ("angle", "f8")])
+        cones["vertex"], cones["angle"] = nz, values[nz]
+    else:
+        cones = f["/cones/final"][...] if field.startswith("final") else f["/cones/raw"][...]
+    # Colour limits: symmetric, at the 98th percentile of |value|; the colour bar says when
+    # that clips the field's range.
+    lo, hi = float(values.min()), float(values.max())
     vmax = max(np.percentile(np.abs(values), 98), 1e-12)
-    centred, right, up, depth = view_frame(pos)
-    fig, axes = plt.subplots(1, 2, figsize=(9, 4.6), dpi=dpi)
+    clipped = max(abs(lo), abs(hi)) > vmax * (1 + 1e-9)
+    centred, right, up_vec, depth = view_frame(pos, up_axis_of(f, up))
+    # The figure's height follows the views' aspect, so a long, low mesh leaves no empty band.
+    width, height = np.ptp(centred @ right), np.ptp(centred @ up_vec)
+    aspect = min(max(height / max(width, 1e-300), 0.25), 2.0)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 0.9 + 4.1 * aspect), dpi=dpi)
+    scale = dot_scale_for(cones)
     for ax, flip, name in zip(axes, (False, True), ("front", "back")):
-        draw_view(ax, centred, tris, values, cones, (right, up, depth), flip, vmax, name)
-    sm = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-vmax, vmax))
-    fig.colorbar(sm, ax=axes, shrink=0.7, label=field.replace("_", " "))
+        draw_view(ax, centred, tris, values, vmax, cones, scale, (right, up_vec, depth), flip, name, neutral=measure)
+    if not measure:
+        sm = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-vmax, vmax))
+        fig.colorbar(sm, ax=axes, shrink=0.8, label=field.replace("_", " "))
+        note = "colours clipped at ±%.3g (the field ranges over %.3g … %.3g)" % (vmax, lo, hi) if clipped else \
+            "colour range ±%.3g (the field ranges over %.3g … %.3g)" % (vmax, lo, hi)
+        fig.text(0.45, 0.01, note, ha="center", fontsize=8)
     a = f.attrs
     p = f["/parameters"].attrs
-    fig.suptitle("%s   λ = %g, %s: %d cone%s, angle sum %.3gπ, Σ|angle| %.3gπ, energy %.4g" % (
-        os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], len(cones), "" if len(cones) == 1 else "s",
+    what = "%s as dots (red > 0, blue < 0, area ∝ |μ|)" % field if measure else "%d cone%s" % (
+        len(cones), "" if len(cones) == 1 else "s")
+    fig.suptitle("%s   λ = %g, %s: %s, angle sum %.3gπ, Σ|angle| %.3gπ, energy %.4g" % (
+        os.path.basename(str(a["input_path"])), p["lambda"], p["variant"], what,
         cones["angle"].sum() / np.pi if len(cones) else 0.0,
         np.abs(cones["angle"]).sum() / np.pi if len(cones) else 0.0,
         f["/energies"].attrs["final" if field.startswith("final") else "optimum"]), fontsize=10)
@@ -182,6 +221,8 @@ def main(argv):
     ap.add_argument("--field", default="final_log_scale_factor",
                     help="per-vertex field of /fields to colour by (default: final_log_scale_factor)")
     ap.add_argument("--dpi", type=int, default=110, help="resolution (default 110; 9×4.6 inch figures)")
+    ap.add_argument("--up", choices=["auto", "x", "y", "z"], default="auto",
+                    help="the mesh's up axis in the pictures (auto: y for OBJ/OFF/PLY, z for STL/MSH)")
     ap.add_argument("--mesh-png", help="path of the mesh picture (default: PREFIX.mesh.png)")
     ap.add_argument("--convergence-png", help="path of the convergence plot (default: PREFIX.convergence.png)")
     ap.add_argument("--budget-png", help="path of the budget plot (default: PREFIX.budget.png if /budget exists)")
@@ -196,7 +237,7 @@ def main(argv):
                 raise ValueError("not a madcones results file")
             if "/fields/" + a.field not in f:
                 raise ValueError("no field /fields/" + a.field)
-            render_mesh(f, a.field, mesh_png, a.dpi)
+            render_mesh(f, a.field, mesh_png, a.dpi, a.up)
             render_convergence(f, conv_png, a.dpi)
             if "/budget" in f:
                 budget_png = a.budget_png or prefix + ".budget.png"

@@ -120,6 +120,17 @@ TEST_CASE("merging keeps valid optima: the cube's eight corners and the sphere's
     }
 }
 
+TEST_CASE("re-optimising never turns a usable cone into one with defect ≥ 2π", "[cones][extraction]") {
+    // corner_tris_with_hole.off: the optimum's single cone is below 2π with the λ-shrinkage;
+    // without it the best angle would be 6.42 > 2π, so the re-optimisation holds it below.
+    const auto r = solve_cgal("corner_tris_with_hole.off");
+    REQUIRE(r.raw.cones.size() == 1);
+    CHECK(problems::unusable_cones(r.raw.cones).empty());
+    check_merging_kept_the_optimum(r);
+    REQUIRE(r.reoptimized->cones.size() == 1);
+    CHECK(r.reoptimized->cones[0].angle == Approx(problems::kUsableAngleCap));
+}
+
 TEST_CASE("tight clusters of a genus-3 optimum still merge, a zero-cone torus optimum stays empty", "[cones][extraction]") {
     SECTION("elephant.off: 40 raw cones in 4 tight clusters become 4 cones") {
         const auto r = solve_cgal("elephant.off");

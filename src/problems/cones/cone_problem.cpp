@@ -103,7 +103,8 @@ void ConeProblem::check_gauss_bonnet_feasible() const {
                                 fmt(lo) + ", " + fmt(hi) + "]");
 }
 
-control::ControlProblem ConeProblem::restricted_to_support(const std::vector<int>& cone_vertices) const {
+control::ControlProblem ConeProblem::restricted_to_support(const std::vector<int>& cone_vertices, const std::vector<int>& capped,
+                                                          double cap) const {
     const auto* base = dynamic_cast<const control::WeightedL1WithBounds*>(problem_.regularizer.get());
     if (!base) throw std::logic_error("restricted_to_support: unexpected regularizer type");
     fem::Vector cost = base->cost(), lo = base->lower(), hi = base->upper();
@@ -121,6 +122,12 @@ control::ControlProblem ConeProblem::restricted_to_support(const std::vector<int
             cost[k] = 0.0;
             lo[k] = hi[k] = 0.0;
         }
+    }
+    for (int v : capped) {
+        const int k = site_of_vertex(v);
+        if (k < 0 || !keep[k]) throw std::invalid_argument("restricted_to_support: a capped vertex is not in the support");
+        hi[k] = std::min(hi[k], cap);
+        lo[k] = std::min(lo[k], hi[k]);
     }
     control::ControlProblem p = problem_;
     p.regularizer = std::make_shared<control::WeightedL1WithBounds>(cost, lo, hi, "cones on a fixed support");

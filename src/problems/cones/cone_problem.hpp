@@ -10,6 +10,7 @@
 //
 // Sign convention (conventions.md §1): the engine's u is the paper's u, which is MINUS the usual log
 // scale factor: the flattened metric is e^{2ũ} g with ũ = −u. ConeFields exports both.
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -53,7 +54,9 @@ public:
 
     // The same problem with cones allowed only at `cone_vertices`, at no cost (bounds kept),
     // boundary-data sites unchanged: its optimum is the best choice of angles on that support.
-    control::ControlProblem restricted_to_support(const std::vector<int>& cone_vertices) const;
+    // The vertices of `capped` (a subset of cone_vertices) also get the upper bound `cap`.
+    control::ControlProblem restricted_to_support(const std::vector<int>& cone_vertices, const std::vector<int>& capped = {},
+                                                  double cap = std::numeric_limits<double>::infinity()) const;
 
 protected:
     fem::Vector distortion_weight() const;  // w_E (defaults filled in)

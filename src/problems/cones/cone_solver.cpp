@@ -1,5 +1,6 @@
 #include "problems/cones/cone_solver.hpp"
 
+#include <numbers>
 #include <stdexcept>
 
 #include "control/semismooth_newton.hpp"
@@ -24,19 +25,32 @@ ConeConfiguration configuration(const ConeProblem& p, std::vector<Cone> cones, c
 Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                   const std::vector<int>& support, const control::InitialGuess& start,
                                   const control::SolverOptions& solver) {
-    const control::ControlProblem restricted = problem.restricted_to_support(support);
     // On a fixed support the problem is a linear one in disguise (support sites free,
     // others pinned at 0): Stage II alone from a nearby state finishes in a step or two.
     control::SolverOptions opt = solver;
     opt.monitor = nullptr;
     opt.gammas.clear();
-    Reoptimized out;
-    out.solve = control::solve(restricted, backend, opt, start);
-    if (!out.solve.converged) throw std::runtime_error("re-optimisation did not converge");
-    const fem::Vector cone_angles = problem.fields(out.solve).mu;
-    std::vector<Cone> cones;
-    for (int v : support) cones.push_back({v, cone_angles[v]});
-    out.configuration = configuration(problem, cones, out.solve.u, out.solve.phi, out.solve.mu);
+    auto solve_on = [&](const std::vector<int>& capped) {
+        Reoptimized out;
+        out.solve = control::solve(problem.restricted_to_support(support, capped, kUsableAngleCap), backend, opt, start);
+        if (!out.solve.converged) throw std::runtime_error("re-optimisation did not converge");
+        const fem::Vector cone_angles = problem.fields(out.solve).mu;
+        std::vector<Cone> cones;
+        for (int v : support) cones.push_back({v, cone_angles[v]});
+        out.configuration = configuration(problem, cones, out.solve.u, out.solve.phi, out.solve.mu);
+        return out;
+    };
+    Reoptimized out = solve_on({});
+    // Dropping the λ-shrinkage can push a cone's angle defect past 2π (corner_tris_with_hole.off:
+    // 6.42), leaving no cone angle. Such cones that started below 2π are capped just below it
+    // and the angles re-optimised again; the start (a feasible point of the capped problem when
+    // its angles are the configuration's) bounds the energy as before.
+    std::vector<int> capped;
+    for (const Cone& c : unusable_cones(out.configuration.cones)) {
+        const int k = problem.site_of_vertex(c.vertex);
+        if (start.mu.size() == 0 || start.mu[k] < 2 * std::numbers::pi) capped.push_back(c.vertex);
+    }
+    if (!capped.empty()) out = solve_on(capped);
     return out;
 }
 

@@ -3,6 +3,7 @@
 // extraction, cluster merging with the energy change it causes, and (optionally) the
 // re-optimisation of the angles on the merged support. Every configuration is reported with
 // its energy, so a user sees what merging cost and what re-optimising recovered.
+#include <numbers>
 #include <optional>
 
 #include "control/newton_system.hpp"
@@ -49,6 +50,10 @@ struct ConeResult {
 
 // The best angles at exactly `support` (bounds and boundary treatment kept), by Stage II of
 // the restricted problem from `start`; throws std::runtime_error if it does not converge.
+// A cone whose angle defect would reach 2π (no cone angle) though it starts below is held at
+// kUsableAngleCap instead.
+inline constexpr double kUsableAngleCap = 2 * std::numbers::pi * (1 - 1e-3);  // a cone angle of 0.1 % of 2π
+
 struct Reoptimized {
     ConeConfiguration configuration;
     control::SolveResult solve;
