@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""madcones-study-plot: plots of a madcones study file (HDF5, format madcones-study, version 1).
+"""madcones-study-plot: plots of a madcones study file (HDF5, format madcones-study, version 2).
 
   madcones-study-plot STUDY.h5 [--iterations-png FILE] [--energy-png FILE] [--cones-png FILE]
                      [--regularizers-png FILE]

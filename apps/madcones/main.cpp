@@ -10,6 +10,7 @@
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
 #include "control/petsc_session.hpp"
+#include "problems/cones/cone_budget.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 using namespace madcones;
@@ -33,10 +34,10 @@ int main(int argc, char** argv) {
         "  madcones cow.off                          closed surface, λ = 0.5, summary only\n"
         "  madcones cow.off --output results/cow     also write .h5 .xdmf .msh .cones.txt .png\n"
         "  madcones lion-head.off --variant optimal-dirichlet --lambda 0.2 --json\n"
-        "  madcones face.obj --variant convex --positive-cones --output out/face\n"
-        "  madcones brain.ply --free-cones 0 --angle-bounds 0,1.5708 --backend eigen\n"
-        "  madcones spot.obj --max-rms-u 0.2         fewest cones with RMS log scale factor ≤ 0.2\n"
-        "  madcones spot.obj --cones 16 --output out/spot   least distortion with at most 16 cones\n"
+        "  madcones lion-head.off --variant convex --positive-cones --output out/lion\n"
+        "  madcones sphere.ply --free-cones 0 --angle-bounds 0,1.5708 --backend eigen\n"
+        "  madcones mushroom.off --max-rms-u 0.2     fewest cones with RMS log scale factor ≤ 0.2\n"
+        "  madcones mushroom.off --cones 16 --output out/mushroom   least distortion with at most 16 cones\n"
         "λ is posed on the mesh scaled to unit area; energies are reported there too.\n"
         "Cone angles are angle defects φ in radians (positive: the flattening's cone angle 2π − φ).\n"
         "Vertex indices (cone file, JSON, --free-cones, per-vertex files) are those of the mesh file.\n"
@@ -147,9 +148,9 @@ int main(int argc, char** argv) {
         ->check(CLI::Range(0.0, 10.0))
         ->capture_default_str();
     auto* noreopt = cli.add_flag_callback("--no-reoptimize", [&o] { o.reoptimize = false; }, "do not re-optimise angles on the merged cones");
-    cli.add_flag("--one-based", o.one_based, "1-based vertex indices in .cones.txt and --free-cones");
+    cli.add_flag("--one-based", o.one_based, "1-based vertex indices in .cones.txt, the JSON, --free-cones and --free-cones-file");
     cli.add_flag_callback("--no-pictures", [&o] { o.pictures = false; }, "do not render PNG pictures with --output");
-    cli.add_flag("--json", o.json, "print one JSON object as the last line of stdout");
+    cli.add_flag("--json", o.json, "stdout is one JSON document (the summary goes to stderr, or nowhere with --quiet)");
     cli.add_flag("-q,--quiet", o.quiet, "no progress output on stderr");
     std::vector<std::string> petsc_extra;
     cli.add_option("petsc_options", petsc_extra, "after --: PETSc options for --backend petsc (e.g. -- -madcones_ksp_type cg)");
@@ -174,7 +175,7 @@ int main(int argc, char** argv) {
                   << (noreopt->count() ? "--no-reoptimize" : "--no-cones") << " (see madcones --help)\n";
         return 2;
     }
-    if (!o.lambda_given && (o.max_rms_u || o.max_cones)) o.lambda = 0.0625;
+    if (!o.lambda_given && (o.max_rms_u || o.max_cones)) o.lambda = problems::BudgetOptions{}.lambda_start;
     if (!petsc_extra.empty() && o.backend != "petsc") {
         std::cerr << "madcones: error: unexpected argument '" << petsc_extra.front()
                   << "' (options after -- are for --backend petsc)\n";

@@ -403,9 +403,9 @@ int main(int argc, char** argv) {
     CLI::App* regs = cli.add_subcommand("regularizers", "Fig. 8: measure norm against the L¹-function norm on two tessellations");
     regs->footer(
         "Examples:\n"
-        "  madcones-study regularizers --geometry rounded-cube --sizes 0.1,0.07 --output out/fig8\n"
-        "  madcones-study regularizers --geometry rounded-cube --size 0.1 --output out/fig8-nested\n"
-        "  madcones-study regularizers --mesh cow.off --output out/cow-fig8\n"
+        "  madcones-study regularizers --geometry cube --sizes 0.1,0.07 --output out/fig8\n"
+        "  madcones-study regularizers --geometry cube --size 0.1 --output out/fig8-nested\n"
+        "  madcones-study regularizers --mesh eight.off --output out/eight-fig8\n"
         "Tessellations: two Gmsh meshes (--sizes), or one mesh and its midpoint refinement (--size, projected\n"
         "onto the exact surface unless --no-projection; --mesh: left flat). Closed surfaces only. The measure\n"
         "norm is variant 'closed' with --backend; the L¹ function is variant 'l1-foil' on the unreduced backend.\n"

@@ -13,7 +13,7 @@ namespace madcones::control {
 // listing the known names for anything else.
 std::unique_ptr<LinearSolverBackend> make_backend(const std::string& name);
 // "auto" → "eigen" if the problem has no reduced SPD form (a control operator or zero
-// tracking weights), else "cholmod"; any other name is returned unchanged.
+// tracking weights), else "lowrank"; any other name is returned unchanged.
 std::string resolve_backend(const std::string& name, const ControlProblem& problem);
 std::vector<std::string> backend_names();
 

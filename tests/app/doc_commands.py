@@ -21,8 +21,12 @@ later lines see the files of earlier ones. The program is resolved to APPS_DIR. 
 status 0, or N where the doc's comment on the line says so (`# exit status N`, `# exits N`).
 
 Not run, with a line saying why: commands with placeholders (MESH, FILE, G, …) instead of a
-file. A command naming a mesh file (.obj .off .ply .stl .msh) that is neither in libcgal-demo
-nor written earlier in its block FAILS: a reader cannot run it as shown.
+file. FAIL without being run: a command naming a mesh file (.obj .off .ply .stl .msh) that is
+neither in libcgal-demo nor written earlier in its block (a reader cannot run it as shown), and
+a program with a path prefix other than `build/apps/` (the build directory scripts/setup.sh
+makes; docs run from the repository root). Commands known to take longer than the timeout are
+listed in KNOWN_SLOW and reported as skipped (--run-slow runs them); any other command that
+times out fails.
 
 Prints one line per command (ok / FAIL with the last stderr line / skip and why) and exits 1
 if any command failed.
@@ -46,9 +50,9 @@ BUILD_PREFIXES = ("", "build/apps/")
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl", ".msh")
 OPERATORS = {"&&", "||", ";", "|", "(", ")", ">", ">>", "<", "&", "2>", "2>&1"}
 EXPECTED_STATUS_RE = re.compile(r"#.*?\bexit(?:s)?(?:\s+(?:status|code))?(?:\s+with)?\s+(\d+)", re.IGNORECASE)
-# Help footers whose examples are run, as argument lists of the program.
-FOOTERS = [["madcones"], ["madcones-inspect"], ["madcones-study"],
-           ["madcones-study", "levels"], ["madcones-study", "lambda"], ["madcones-study", "regularizers"]]
+# Help footers whose examples are run, as argument lists of the program; then every subcommand
+# that `madcones-study --help` lists under "Subcommands:".
+FOOTERS = [["madcones"], ["madcones-inspect"], ["madcones-study"]]
 
 # Commands that are known to take longer than the timeout (60 s): skipped and reported unless
 # --run-slow. Only a command measured to exceed 60 s on this project's 2-core machine belongs
@@ -67,6 +71,7 @@ class Command:
         self.argv = None            # the shell line to run, or None
         self.skip = None            # why it is not run
         self.fail = None            # why it fails without being run
+        self.slow = False           # in KNOWN_SLOW: run only with --run-slow, then without a timeout
 
 
 def code_blocks(path):
@@ -140,7 +145,11 @@ def doc_commands(source_dir):
 
 def footer_commands(apps_dir):
     commands, per_footer, problems = [], {}, []
-    for argv in FOOTERS:
+    footers = list(FOOTERS)
+    k = 0
+    while k < len(footers):
+        argv = footers[k]
+        k += 1
         name = " ".join(argv) + " --help"
         try:
             p = subprocess.run([os.path.join(apps_dir, argv[0])] + argv[1:] + ["--help"],
@@ -152,6 +161,12 @@ def footer_commands(apps_dir):
             problems.append(f"FAIL  {name}: exit status {p.returncode}")
             continue
         lines = p.stdout.split("\n")
+        if argv == ["madcones-study"]:
+            subs = p.stdout.split("\nSubcommands:\n", 1)[1:]
+            for sub in re.findall(r"^  ([a-z][a-z0-9-]*)\s", subs[0] if subs else "", re.M):
+                footers.append(argv + [sub])
+            if not subs:
+                problems.append(f"FAIL  {name}: lists no subcommands")
         per_footer[name] = 0
         in_examples = False
         for line in lines:
@@ -200,7 +215,7 @@ def prepare(commands, apps_dir, meshes_dir):
             c.skip = f"cannot be parsed ({e})"
             continue
         prefixes = outputs.setdefault(c.block, [])
-        names_mesh = consumes = geometry = False
+        names_mesh = consumes = False
         foreign, wrong_prefix = [], []
         line, program_position = [], True
         for t in tokens:
@@ -237,12 +252,11 @@ def prepare(commands, apps_dir, meshes_dir):
             c.skip = "no libcgal-demo mesh, geometry or earlier output (placeholder)"
             continue
         prefixes += option_value(tokens, ("--output", "-o"))
+        c.argv = " ".join(line)
         key = " ".join(c.text.split())
         if key in KNOWN_SLOW:
             c.skip = "known to take > 60 s: " + KNOWN_SLOW[key]
             c.slow = True
-            continue
-        c.argv = " ".join(line)
 
 
 def run_block(cmds, timeout, run_slow):
@@ -253,14 +267,14 @@ def run_block(cmds, timeout, run_slow):
             if c.fail:
                 report.append((False, f"FAIL  {c.where}: {c.text}\n        {c.fail}"))
                 continue
-            if c.skip and not (run_slow and getattr(c, "slow", False)):
+            if c.skip and not (run_slow and c.slow):
                 report.append((True, f"skip  {c.where}: {c.text}\n        {c.skip}"))
                 continue
             start = time.monotonic()
             p = subprocess.Popen(["bash", "-o", "pipefail", "-c", c.argv], cwd=tmp, text=True,
                                  stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, start_new_session=True)
             try:
-                _, err = p.communicate(timeout=timeout)
+                _, err = p.communicate(timeout=None if c.slow else timeout)
             except subprocess.TimeoutExpired:
                 os.killpg(p.pid, signal.SIGKILL)
                 p.communicate()
@@ -300,7 +314,7 @@ def main():
     for name, count in list(per_file.items()) + list(per_footer.items()):
         if count:
             print(f"found {count:3d} command(s) in {name}")
-    print(f"found {len(commands)} commands, {sum(c.argv is not None for c in commands)} to run")
+    print(f"found {len(commands)} commands, {sum(c.argv is not None and not c.skip for c in commands)} to run")
     if args.list:
         for c in commands:
             state = "fail" if c.fail else "skip" if c.skip else "run "

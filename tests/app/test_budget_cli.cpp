@@ -70,15 +70,17 @@ TEST_CASE("cones run: at most N final cones, quiet means no progress lines", "[a
     CHECK(last.find("\"budget_kind\": \"max_cones\"") != std::string::npos);
 }
 
-TEST_CASE("cones run on elephant: every final cone keeps a cone angle (defect < 2π)", "[app]") {
+TEST_CASE("cones runs: every final cone keeps a cone angle (defect < 2π)", "[app]") {
     // Thinning 40 raw cones of a genus-3 surface to 8 once left a cone of defect 6.33: the greedy
-    // (exact model and engine alike) now refuses removals that push a cone to 2π.
-    for (const char* extra : {"", " --budget-weakest"}) {
-        INFO(extra);
-        const Run r = run(mesh("elephant.off") + " --cones 8 --json -q" + extra);
+    // (exact model and engine alike) now refuses removals that push a cone to 2π. On cow, a
+    // reweighted round's optimum itself held a cone of 2.07π, and won --cones 16: such
+    // configurations no longer count as meeting a budget.
+    for (const char* args : {"elephant.off --cones 8", "elephant.off --cones 8 --budget-weakest", "cow.off --cones 16"}) {
+        INFO(args);
+        const Run r = run(std::string(MADCONES_CGAL_MESHES) + "/" + args + " --json -q");
         INFO(r.err);
         REQUIRE(r.status == 0);
-        CHECK(json_number(r.out, "budget_final_cones") <= 8);
+        CHECK(json_number(r.out, "budget_final_cones") <= std::stoi(std::string(args).substr(std::string(args).find("--cones ") + 8)));
         const auto start = r.out.find("\"final_cones\": [");
         REQUIRE(start != std::string::npos);
         const std::string list = r.out.substr(start, r.out.find(']', start) - start);

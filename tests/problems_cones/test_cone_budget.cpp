@@ -306,7 +306,11 @@ TEST_CASE("max-rms-u budget semantics: bound met, and no single cone can be remo
         const auto re = problems::reoptimize_on_support(*r.problem, *b.backend, fewer, r.result.reoptimized_state,
                                                         control::SolverOptions{});
         INFO("without cone at vertex " << support[k]);
-        CHECK(problems::rms_log_scale(*r.problem, re.configuration.fields) > o.max_rms_u);
+        // Or the removal would leave a cone without a cone angle: the re-optimisation then holds
+        // it at the cap (a needle of 0.1 % of 2π), which the greedy refuses as a removal.
+        bool capped = false;
+        for (const auto& c : re.configuration.cones) capped |= c.angle >= problems::kUsableAngleCap * (1 - 1e-9);
+        CHECK((problems::rms_log_scale(*r.problem, re.configuration.fields) > o.max_rms_u || capped));
     }
 }
 
@@ -326,7 +330,8 @@ TEST_CASE("cones budget semantics: at most N cones, no recorded candidate with a
             CHECK(rms == Approx(r.final_rms_u).epsilon(1e-12));
             for (const auto& c : r.path) {
                 CHECK(std::abs(c.relative_gap) <= 1e-9);
-                if (c.converged && c.final_cones <= n) CHECK(rms <= c.rms_u + 1e-12);
+                // Candidates holding a cone of defect ≥ 2π are not answers (usable = false).
+                if (c.converged && c.usable && c.final_cones <= n) CHECK(rms <= c.rms_u + 1e-12);
             }
             // Greedy steps that were kept never exceed the count they were asked to reach from above.
             CHECK(!r.greedy.empty());

@@ -121,7 +121,10 @@ private:
         c.relative_gap = r.solve.certificate.relative_gap();
         c.converged = r.solve.converged;
         c.linear_solves = solves + r.reoptimization_linear_solves;
-        c.meets = c.converged && meets(c.final_cones, c.rms_u);
+        // A configuration with a cone of defect ≥ 2π is no answer to a budget, whatever its RMS u:
+        // no flattening realises it (a reweighted round's optimum can put one there itself).
+        c.usable = unusable_cones(fin.cones).empty();
+        c.meets = c.converged && meets(c.final_cones, c.rms_u) && c.usable;
         c.seconds = since(t0);
         out_.path.push_back(c);
         store_.push_back(std::move(s));
@@ -490,7 +493,7 @@ private:
         const Outcome* bg = nullptr;
         auto cones_of = [](const Outcome& o) { return static_cast<int>(o.g.configuration.cones.size()); };
         for (const auto& o : outcomes) {
-            if (!meets(cones_of(o), o.g.rms_u)) continue;
+            if (!meets(cones_of(o), o.g.rms_u) || !unusable_cones(o.g.configuration.cones).empty()) continue;
             const bool better = !bg || (rms ? cones_of(o) < cones_of(*bg) || (cones_of(o) == cones_of(*bg) && o.g.rms_u < bg->g.rms_u)
                                             : o.g.rms_u < bg->g.rms_u);
             if (better) bg = &o;

@@ -109,6 +109,7 @@ struct BudgetCandidate {
     bool converged = false, warm = false;
     int linear_solves = 0;
     double seconds = 0;
+    bool usable = true;  // no final cone of angle defect ≥ 2π (else never within the budget)
     bool meets = false;  // within the budget
 };
 
