@@ -114,7 +114,7 @@ def render_mesh(f, field, path, dpi=110, up="auto"):
     # The figure's height follows the views' aspect, so a long, low mesh leaves no empty band.
     width, height = np.ptp(centred @ right), np.ptp(centred @ up_vec)
     aspect = min(max(height / max(width, 1e-300), 0.25), 2.0)
-    fig, axes = plt.subplots(1, 2, figsize=(9, 0.9 + 4.1 * aspect), dpi=dpi)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 0.8 + 3.4 * aspect), dpi=dpi)  # each view ≈ 3.4 in wide
     scale = dot_scale_for(cones)
     for ax, flip, name in zip(axes, (False, True), ("front", "back")):
         draw_view(ax, centred, tris, values, vmax, cones, scale, (right, up_vec, depth), flip, name, neutral=measure)
