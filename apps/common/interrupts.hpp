@@ -10,6 +10,7 @@
 // Helper programs (the picture renderer) run through run_helper, not std::system: system()
 // ignores SIGINT in the caller while the child runs, so a Ctrl-C that killed the renderer
 // looked like a failed rendering and the results were committed anyway.
+#include <cerrno>
 #include <csignal>
 #include <cstdlib>
 #include <fcntl.h>
