@@ -178,9 +178,15 @@ def render_budget(f, path, dpi=110):
         sel = p[p["origin"] == origin]
         if len(sel):
             ax.scatter(sel["rms_u"], sel["final_cones"], marker=marker, label=label, zorder=3)
-            for row in sel:
-                ax.annotate("λ=%.3g" % row["lambda"], (row["rms_u"], row["final_cones"]), fontsize=6,
-                            xytext=(3, 3), textcoords="offset points")
+    # One label per place: candidates that land on the same point (closed surfaces sit on a
+    # plateau for large λ) share it ("λ = 0.125, 0.25"); labels of nearby points alternate sides.
+    places = {}
+    for row in p:
+        key = (round(float(np.log10(max(row["rms_u"], 1e-300))), 2), int(row["final_cones"]))
+        places.setdefault(key, (row["rms_u"], row["final_cones"], []))[2].append(row["lambda"])
+    for k, (x, y, lams) in enumerate(sorted(places.values(), key=lambda t: (t[0], t[1]))):
+        text = "λ=" + ", ".join("%.3g" % v for v in sorted(set(lams), reverse=True)[:3]) + ("…" if len(set(lams)) > 3 else "")
+        ax.annotate(text, (x, y), fontsize=6, xytext=(4, 4) if k % 2 == 0 else (4, -9), textcoords="offset points")
     if len(g):
         ok = g[g["accepted"] == 1]
         bad = g[g["accepted"] == 0]
@@ -202,6 +208,7 @@ def render_budget(f, path, dpi=110):
                edgecolors="k", lw=1.5, label="result", zorder=4)
     ax.set_xscale("log")
     ax.set_yscale("symlog", linthresh=10)  # greedy runs start from hundreds of raw cones
+    ax.set_ylim(bottom=0)
     ax.set_xlabel("RMS log scale factor √(∫u² dA) (unit-area mesh)")
     ax.set_ylabel("final cones (merged, re-optimised)")
     ax.set_title("cone budget (%s ≤ %g)" % ("RMS u" if kind == "max_rms_u" else "cones", bound), fontsize=10)
