@@ -160,7 +160,7 @@ TEST_CASE("truncated files", "[io]") {
     write_bytes(dir / "cut_binary.ply", cut(encode(t, Format::ply_binary), 7));
     require_error(dir / "cut_binary.ply", {"truncated"});
     write_bytes(dir / "cut_ascii.ply", cut(encode(t, Format::ply_ascii), 8));  // the last face line
-    require_error(dir / "cut_ascii.ply", {"truncated or garbled ASCII PLY", "7 data lines for 8 elements"});
+    require_error(dir / "cut_ascii.ply", {"truncated or garbled ASCII PLY", "the file ends before face 3 (the header declares 4 face elements)"});
     write_bytes(dir / "cut_ascii2.ply", cut(encode(t, Format::ply_ascii), 30));
     require_error(dir / "cut_ascii2.ply", {"truncated or garbled ASCII PLY"});
     write_bytes(dir / "cut_binary.stl", cut(encode(t, Format::stl_binary), 20));
@@ -170,6 +170,38 @@ TEST_CASE("truncated files", "[io]") {
     const std::string msh = encode(t, Format::msh);
     write_bytes(dir / "cut.msh", msh.substr(0, msh.find("$Elements") + 14));
     require_error(dir / "cut.msh", {"Gmsh: "});
+}
+
+TEST_CASE("damaged ASCII PLY is refused before OpenMesh reads it (it could hang there)", "[io]") {
+    // The mutation fuzz of issue 17 hung OpenMesh's ASCII reader (about one run in four) on
+    // files like these: a vertex line short of a value, a face list starting early, numbers
+    // where indices belong. The structural check names the line instead.
+    TempDir dir;
+    const std::string good = encode(tetrahedron(), Format::ply_ascii);
+    const auto body = good.find("end_header\n") + 11;
+    struct Case {
+        const char* name;
+        std::string bytes;
+        const char* message;
+    };
+    std::string short_vertex = good, early_face = good, fractional = good, extra = good;
+    const auto first_line_end = good.find('\n', body);
+    short_vertex.replace(body, first_line_end - body, "0.006940 -01");  // one value short
+    early_face.insert(body + (first_line_end - body) + 1, "3 0 1 2\n");   // a face among the vertices
+    const auto faces = good.find("\n3 ", body);
+    fractional.replace(faces + 1, 2, "3 0.5 ");                             // an index that is not an integer
+    extra.replace(faces + 1, 2, "4 ");                                       // the list claims 4 entries
+    const Case cases[] = {
+        {"short_vertex.ply", short_vertex, "vertex 0 has too few values for its properties"},
+        {"early_face.ply", early_face, "has 4 values, more than its properties take"},
+        {"fractional.ply", fractional, "is not a valid entry of vertex_indices"},
+        {"extra.ply", extra, "the list vertex_indices declares 4 entries but the line holds 3 more values"},
+    };
+    for (const Case& c : cases) {
+        INFO(c.name);
+        write_bytes(dir / c.name, c.bytes);
+        require_error(dir / c.name, {c.message, "line "});
+    }
 }
 
 TEST_CASE("garbage bytes", "[io]") {
