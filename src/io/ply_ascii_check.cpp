@@ -1,6 +1,8 @@
 #include "io/ply_ascii_check.hpp"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -83,8 +85,13 @@ void check_ascii_ply_structure(const std::filesystem::path& path) {
     if (!header_done) throw MeshInputError(path, "PLY header without 'end_header' (garbled or truncated file)");
 
     TextLines lines(in);
+    // OpenMesh reads values with stream extraction, which fails on "nan", "inf" and on numbers
+    // beyond single precision; a failed stream is where its reader can hang. Such values are
+    // refused here (a real coordinate is never near 3.4e38).
     auto number = [&](std::string_view token, bool integer) {
-        return integer ? parse_integer(token).has_value() : parse_double(token).has_value();
+        if (integer) return parse_integer(token).has_value();
+        const auto v = parse_double(token);
+        return v && std::isfinite(*v) && std::abs(*v) <= std::numeric_limits<float>::max();
     };
     for (const Element& e : elements) {
         for (long long k = 0; k < e.count; ++k) {
@@ -100,7 +107,8 @@ void check_ascii_ply_structure(const std::filesystem::path& path) {
                     throw MeshInputError(path, where + what + " has too few values for its properties (truncated or garbled ASCII PLY)");
                 if (!p.list) {
                     if (!number(t[at++], p.integer))
-                        throw MeshInputError(path, where + what + ": '" + std::string(t[at - 1]) + "' is not a valid " + p.name);
+                        throw MeshInputError(path, where + what + ": '" + std::string(t[at - 1]) + "' is not a valid " + p.name +
+                                                       (p.integer ? " (an integer is needed)" : " (a finite number within single precision is needed)"));
                     continue;
                 }
                 const auto n = parse_integer(t[at++]);

@@ -184,18 +184,22 @@ TEST_CASE("damaged ASCII PLY is refused before OpenMesh reads it (it could hang 
         std::string bytes;
         const char* message;
     };
-    std::string short_vertex = good, early_face = good, fractional = good, extra = good;
+    std::string short_vertex = good, early_face = good, fractional = good, extra = good, nan_value = good, huge = good;
     const auto first_line_end = good.find('\n', body);
     short_vertex.replace(body, first_line_end - body, "0.006940 -01");  // one value short
     early_face.insert(body + (first_line_end - body) + 1, "3 0 1 2\n");   // a face among the vertices
     const auto faces = good.find("\n3 ", body);
     fractional.replace(faces + 1, 2, "3 0.5 ");                             // an index that is not an integer
     extra.replace(faces + 1, 2, "4 ");                                       // the list claims 4 entries
+    nan_value.replace(body, first_line_end - body, "0 0 nan");             // OpenMesh's stream fails on it
+    huge.replace(body, first_line_end - body, "0 0 1e308");                // beyond single precision
     const Case cases[] = {
         {"short_vertex.ply", short_vertex, "vertex 0 has too few values for its properties"},
         {"early_face.ply", early_face, "has 4 values, more than its properties take"},
         {"fractional.ply", fractional, "is not a valid entry of vertex_indices"},
         {"extra.ply", extra, "the list vertex_indices declares 4 entries but the line holds 3 more values"},
+        {"nan.ply", nan_value, "'nan' is not a valid z (a finite number within single precision is needed)"},
+        {"huge.ply", huge, "'1e308' is not a valid z"},
     };
     for (const Case& c : cases) {
         INFO(c.name);
