@@ -77,11 +77,9 @@ void print_summary(std::FILE* out, const RunOptions& o, const fem::SurfaceMesh& 
     };
     std::fprintf(out, "  optimum     %s, %s, energy %.10g\n", plural(r.raw.cones.size(), "cone").c_str(), angles(r.raw).c_str(),
                 r.raw.energy);
-    size_t several = 0, merged = 0;
-    for (const auto& cl : r.clusters)
-        if (cl.members.size() > 1) ++several, merged += cl.merge;
-    std::fprintf(out, "  merged      %s (%zu of %s merged), %s, energy %.10g\n", plural(r.merged.cones.size(), "cone").c_str(),
-                merged, plural(several, "cluster").c_str(), angles(r.merged).c_str(), r.merged.energy);
+    const auto clusters = problems::count_clusters(r.clusters);
+    std::fprintf(out, "  merged      %s (%d of %s merged), %s, energy %.10g\n", plural(r.merged.cones.size(), "cone").c_str(),
+                clusters.merged, plural(clusters.several, "cluster").c_str(), angles(r.merged).c_str(), r.merged.energy);
     if (r.reoptimized)
         std::fprintf(out, "  final       %s re-optimised on the merged support, %s, energy %.10g\n",
                     plural(r.reoptimized->cones.size(), "cone").c_str(), angles(*r.reoptimized).c_str(), r.reoptimized->energy);
@@ -178,9 +176,7 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
     const auto& c = r.solve.certificate;
     const double pi = std::numbers::pi;
     const auto& fin = r.final_configuration();
-    int clusters = 0, merged_clusters = 0;  // of several raw cones
-    for (const auto& cl : r.clusters)
-        if (cl.members.size() > 1) ++clusters, merged_clusters += cl.merge;
+    const auto clusters = problems::count_clusters(r.clusters);
     std::string cones = "[";
     for (size_t k = 0; k < fin.cones.size(); ++k) {
         JsonObject c;
@@ -206,8 +202,8 @@ std::string json_summary(const fem::SurfaceMesh& mesh, const problems::ConeProbl
         .add("schedule_extensions", r.solve.schedule_extensions)
         .add("converged", r.solve.converged)
         .add("backend", r.solve.backend)
-        .add("clusters", clusters)
-        .add("clusters_merged", merged_clusters)
+        .add("clusters", clusters.several)
+        .add("clusters_merged", clusters.merged)
         .add("energy_merged", r.merged.energy)
         .add("cones_final", static_cast<int>(fin.cones.size()))
         .add("energy_final", fin.energy)

@@ -168,8 +168,15 @@ double signed_angle(const std::vector<Cone>& cones) {
 std::vector<Cone> unusable_cones(const std::vector<Cone>& cones) {
     std::vector<Cone> out;
     for (const auto& c : cones)
-        if (c.angle >= 2 * std::numbers::pi) out.push_back(c);
+        if (!has_cone_angle(c.angle)) out.push_back(c);
     return out;
+}
+
+ClusterCount count_clusters(const std::vector<ConeCluster>& clusters) {
+    ClusterCount n;
+    for (const auto& c : clusters)
+        if (c.members.size() > 1) ++n.several, n.merged += c.merge;
+    return n;
 }
 
 }  // namespace madcones::problems

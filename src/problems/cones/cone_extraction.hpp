@@ -9,6 +9,7 @@
 // minimising Σ_j |φ_j| d(c, v_j)² (restricting the paper's Fréchet mean to members keeps it a
 // mesh vertex; the |φ|-weighting lets a dominant cone win). Whether a cluster is merged is
 // decided by the energy it costs (cone_merging.hpp), not here.
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,15 @@ std::vector<Cone> merged_cones(const std::vector<ConeCluster>& clusters);
 double absolute_angle(const std::vector<Cone>& cones);  // Σ|φ|, the measure norm
 double signed_angle(const std::vector<Cone>& cones);    // Σφ, which Gauss–Bonnet fixes on closed surfaces
 
+// Whether a cone of angle defect φ keeps a cone angle 2π − φ > 0 (a flattening can realise it).
+inline bool has_cone_angle(double defect) { return defect < 2 * std::numbers::pi; }
 // Cones whose angle defect is ≥ 2π: a cone angle 2π − φ ≤ 0, which no flattening realises.
 std::vector<Cone> unusable_cones(const std::vector<Cone>& cones);
+
+// Clusters of several raw cones, and how many of them were merged into one.
+struct ClusterCount {
+    int several = 0, merged = 0;
+};
+ClusterCount count_clusters(const std::vector<ConeCluster>& clusters);
 
 }  // namespace madcones::problems

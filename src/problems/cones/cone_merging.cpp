@@ -55,8 +55,8 @@ MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu,
     for (size_t k = 0; k < clusters.size(); ++k) {
         ConeCluster& c = clusters[k];
         if (!several(c)) continue;
-        const bool had_unusable = std::any_of(c.angles.begin(), c.angles.end(), [](double a) { return a >= 2 * std::numbers::pi; });
-        if (c.merged.angle >= 2 * std::numbers::pi && !had_unusable) {
+        const bool had_unusable = std::any_of(c.angles.begin(), c.angles.end(), [](double a) { return !has_cone_angle(a); });
+        if (!has_cone_angle(c.merged.angle) && !had_unusable) {
             c.kept_apart = "the summed angle defect is ≥ 2π (no cone angle left)";
             continue;
         }

@@ -48,7 +48,7 @@ Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSol
     std::vector<int> capped;
     for (const Cone& c : unusable_cones(out.configuration.cones)) {
         const int k = problem.site_of_vertex(c.vertex);
-        if (start.mu.size() == 0 || start.mu[k] < 2 * std::numbers::pi) capped.push_back(c.vertex);
+        if (start.mu.size() == 0 || has_cone_angle(start.mu[k])) capped.push_back(c.vertex);
     }
     if (!capped.empty()) out = solve_on(capped);
     return out;

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "problems/cones/cone_extraction.hpp"
 #include "problems/cones/rms_log_scale.hpp"
 
 namespace madcones::problems {
@@ -198,10 +199,7 @@ std::vector<int> RemovalModel::cheapest_removals(int count) const {
     return out;
 }
 
-bool RemovalModel::keeps_cone_angle(double angle, double before) {
-    constexpr double full_turn = 2 * std::numbers::pi;
-    return angle < full_turn || before >= full_turn;
-}
+bool RemovalModel::keeps_cone_angle(double angle, double before) { return has_cone_angle(angle) || !has_cone_angle(before); }
 
 void RemovalModel::remove(int index) {
     const int s = cone_slot_.at(index);
