@@ -18,7 +18,8 @@
 //      continuation buys (paper §5.2: about 10×).
 //
 // A backend name with the suffix "+multires" (e.g. lowrank+multires) runs the same backend under
-// the coarse-to-fine solver (problems::solve_cones_multires, 4 levels). Every run's peak RSS is
+// the coarse-to-fine solver (problems::solve_cones_multires, 4 levels); the name "pdap" runs the
+// active-point solver (control/active_point.hpp) instead of SSN. Every run's peak RSS is
 // measured on its own (VmHWM reset before it), and a last table compares each run's whole
 // solve_cones time with the eigen baseline and with one Cholesky of L (issue 6's yardsticks).
 //
@@ -26,7 +27,7 @@
 // seconds in total; the count used is printed). Prints Markdown tables and one JSON line per
 // measurement (lines starting with '{').
 //
-//   bench_backends [--backends cholmod,eigen,petsc,lowrank,lowrank+multires] [--lambda 0.5] [--reps 3] [--budget 60]
+//   bench_backends [--backends cholmod,eigen,petsc,lowrank,lowrank+multires,pdap] [--lambda 0.5] [--reps 3] [--budget 60]
 //                  [--stage2-max-vertices 20000] [--stage2-max-iterations 200] [--no-breakdown]
 //                  [--no-stage2] [--history] [--refine K] [--intermediate-tolerance ETA] [MESH...]
 //   --refine K: solve each mesh after K rounds of 1→4 midpoint refinement (≥ 1M faces from
@@ -279,12 +280,26 @@ struct BackendRun {
     int all_level_solves = 0;     // +multires: linear solves on every level (else = linear_solves)
 };
 
-// "lowrank+multires" → ("lowrank", true): the same backend under the coarse-to-fine solver.
-std::pair<std::string, bool> parse_run_name(const std::string& name) {
+// "lowrank+multires" → backend lowrank under the coarse-to-fine solver; "pdap" → the
+// active-point method (which factorises A itself: the backend is not used).
+struct RunKind {
+    std::string backend;
+    bool multires = false;
+    std::string method = "ssn";
+};
+RunKind parse_run_name(std::string name) {
+    RunKind kind;
     const std::string suffix = "+multires";
-    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0)
-        return {name.substr(0, name.size() - suffix.size()), true};
-    return {name, false};
+    if (name.size() > suffix.size() && name.compare(name.size() - suffix.size(), suffix.size(), suffix) == 0) {
+        name.resize(name.size() - suffix.size());
+        kind.multires = true;
+    }
+    if (name == "pdap") {
+        kind.method = "pdap";
+        name = "cholmod";
+    }
+    kind.backend = name;
+    return kind;
 }
 
 std::string per_gamma_solves(const control::SolveResult& s) {
@@ -357,7 +372,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& b : backends) {
         try {
-            (void)control::make_backend(parse_run_name(b).first);
+            (void)control::make_backend(parse_run_name(b).backend);
         } catch (const std::exception& e) {
             std::fprintf(stderr, "bench_backends: %s\n", e.what());
             return 2;
@@ -426,10 +441,12 @@ int main(int argc, char** argv) {
             try {
                 double spent = 0;
                 for (int r = 0; r < reps && (r == 0 || spent < budget); ++r) {
-                    const auto [backend_name, multires] = parse_run_name(bname);
-                    auto backend = control::make_backend(backend_name);
+                    const RunKind kind = parse_run_name(bname);
+                    const bool multires = kind.multires;
+                    auto backend = control::make_backend(kind.backend);
                     SetupTimer timed(*backend);
                     problems::ConeSolveOptions opt;
+                    opt.method = kind.method;
                     opt.solver.intermediate_tolerance = intermediate_tolerance;
                     problems::ConeResult res;
                     problems::MultiresReport levels;

@@ -15,7 +15,9 @@ add_library(control
   semismooth_newton.cpp
   state_solve.cpp
   state_operator.cpp
+  updatable_cholesky.cpp
   support_problem.cpp
+  atom_responses.cpp
   active_point.cpp
   backend_factory.cpp
 )

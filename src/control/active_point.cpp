@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
-#include <unordered_map>
 
+#include "control/atom_responses.hpp"
 #include "control/certificate.hpp"
 #include "control/state_operator.hpp"
 #include "control/support_problem.hpp"
@@ -18,61 +18,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-// The map μ ↦ state and the atoms' responses, on one factorisation of A. With the kernel z
-// the controls obey zᵀμ = zᵀf = β; writing f − μ = (f − βq) − Σ μ_i (e_i − z_i q) with
-// zᵀq = 1 makes every piece balanced, and the state's component along z is the optimal one
-// (zᵀW(u − y_d) = 0), i.e. u − y_d = Π(v − y_d) with Π the W-orthogonal projection off z.
-class Responses {
-public:
-    Responses(const ControlProblem& p, const StateOperator& op) : p_(p), op_(op), y_(p.target()) {
-        if (op.has_kernel()) {
-            const Vector& z = op.kernel();
-            q_ = Vector::Zero(p.size());
-            q_[op.ground()] = 1.0 / z[op.ground()];
-            Wz_ = p.W.cwiseProduct(z);
-            zWz_ = Wz_.dot(z);
-        }
-    }
-
-    // Π(v) (identity without a kernel).
-    Vector project(Vector v) const {
-        if (op_.has_kernel()) v -= (Wz_.dot(v) / zWz_) * op_.kernel();
-        return v;
-    }
-    // u for the controls μ (which must balance the kernel).
-    Vector state(const Vector& mu) const { return y_ + project(op_.solve(p_.f - mu) - y_); }
-    // ∇ of −½‖u − y‖²_W with respect to the controls: φ̃ − z (qᵀφ̃), φ̃ = A⁻ᵀW(u − y).
-    Vector adjoint_gradient(const Vector& u) const { return balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(u - y_))); }
-    Vector balanced_dual(Vector phi) const {
-        if (op_.has_kernel()) phi -= q_.dot(phi) * op_.kernel();
-        return phi;
-    }
-    // The state residual of the data alone: Π(A⁻¹(f − βq) − y), and its gradient b.
-    Vector data_gradient() const {
-        Vector rhs = p_.f;
-        if (op_.has_kernel()) rhs -= op_.kernel().dot(p_.f) * q_;
-        const Vector r0 = project(op_.solve(rhs) - y_);
-        return balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(r0)));
-    }
-    // Row data of atom i: h_i = A⁻ᵀWΠ A⁻¹(e_i − z_i q), balanced; H_ij = h_i[j].
-    const Vector& atom(int i) {
-        auto it = cache_.find(i);
-        if (it != cache_.end()) return it->second;
-        Vector e = Vector::Zero(p_.size());
-        e[i] = 1.0;
-        if (op_.has_kernel()) e -= op_.kernel()[i] * q_;
-        const Vector g = project(op_.solve(e));
-        return cache_.emplace(i, balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(g)))).first->second;
-    }
-
-private:
-    const ControlProblem& p_;
-    const StateOperator& op_;
-    Vector y_, q_, Wz_;
-    double zWz_ = 1;
-    std::unordered_map<int, Vector> cache_;  // atoms seen in this run (they may leave and return)
-};
 
 double prox_l1_box(double c, double lo, double hi, double v) {
     const double s = v > c ? v - c : v < -c ? v + c : 0.0;
@@ -98,7 +43,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     const int n = p.size();
     const Vector &cost = R.cost(), &lower = R.lower(), &upper = R.upper();
     const StateOperator op(p.A, p.kernel);
-    Responses responses(p, op);
+    AtomResponses responses(p, op, options.gram_memory_bytes);
     const bool balance = op.has_kernel();
     const double beta = balance ? op.kernel().dot(p.f) : 0.0;
     const double scale = std::max(p.f.lpNorm<Eigen::Infinity>(), 1e-300);
@@ -141,31 +86,31 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     result.backend = op.symmetric() ? "active-point (CHOLMOD Cholesky of A)" : "active-point (sparse LU of A)";
     double nu = 0;
     Vector mu = Vector::Zero(n);
+    UpdatableCholesky factor;  // of the free atoms' Gram block, kept across support problems
     for (int outer = 0; outer <= options.max_iterations; ++outer) {
         // 4. The support problem, exactly.
         const int s = static_cast<int>(support.size());
         SupportProblem sp;
-        sp.H.resize(s, s);
+        responses.require(support);
+        sp.H = responses.gram(support);
         sp.b.resize(s);
         sp.cost.resize(s);
         sp.lower.resize(s);
         sp.upper.resize(s);
         for (int a = 0; a < s; ++a) {
-            const Vector& h = responses.atom(support[a]);
-            for (int c = 0; c < s; ++c) sp.H(a, c) = h[support[c]];
             sp.b[a] = b_all[support[a]];
             sp.cost[a] = cost[support[a]];
             sp.lower[a] = lower[support[a]];
             sp.upper[a] = upper[support[a]];
         }
-        sp.H = 0.5 * (sp.H + sp.H.transpose()).eval();  // symmetric up to round-off; make it exact
         if (balance) {
             Vector zs(s);
             for (int a = 0; a < s; ++a) zs[a] = op.kernel()[support[a]];
             sp.z = zs;
             sp.beta = beta;
         }
-        const SupportSolution sol = solve_support_problem(sp, x_support, nu, options.max_inner_iterations);
+        sp.keys = support;
+        const SupportSolution sol = solve_support_problem(sp, x_support, nu, options.max_inner_iterations, &factor);
         if (!sol.converged) throw std::runtime_error("active-point solver: the problem on " + std::to_string(s) + " atoms failed: " + sol.failure);
         nu = sol.nu;
         // 5. Drop the zeros.
@@ -253,8 +198,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             for (size_t a = 0; a < support.size(); ++a) {
                 const int i = support[a];
                 double hx = 0;
-                const Vector& h = responses.atom(i);
-                for (size_t c = 0; c < support.size(); ++c) hx += h[support[c]] * x_support[static_cast<Eigen::Index>(c)];
+                for (size_t c = 0; c < support.size(); ++c) hx += responses.gram(i, support[c]) * x_support[static_cast<Eigen::Index>(c)];
                 b_all[i] += phi[i] - (model[i] - hx);
             }
         }
@@ -265,7 +209,10 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     result.rhs_solves = op.rhs_solves();
     result.linear_solves = op.rhs_solves();
     result.seconds = seconds_since(t0);
-    result.backend_counters = {{"factorizations", op.factorizations()}, {"rhs_solves", op.rhs_solves()}};
+    result.backend_counters = {{"factorizations", op.factorizations()},
+                               {"rhs_solves", op.rhs_solves()},
+                               {"atoms_met", responses.met()},
+                               {"atoms_forgotten", responses.forgotten()}};
     return result;
 }
 

@@ -30,6 +30,9 @@ struct ActivePointOptions {
     // relative gap and the prox residual are within this.
     double accept_gap = 1e-9;
     int max_inner_iterations = 500;   // active-set iterations of one support problem
+    // Memory for the Gram matrix among the atoms met (atom_responses.hpp); beyond it, atoms
+    // outside the support are forgotten and solved again if they return.
+    double gram_memory_bytes = 2e9;
     std::function<void(const IterationRecord&)> monitor;
 };
 

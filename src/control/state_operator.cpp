@@ -31,13 +31,11 @@ void StateOperator::factorize_lu() const {
     if (lu_->info() != Eigen::Success) throw std::runtime_error("the state operator is singular beyond its declared kernel");
 }
 
-Vector StateOperator::balanced(Vector r) const {
-    if (kernel_) {
-        const Vector& z = *kernel_;
-        r -= (z.dot(r) / z.squaredNorm()) * z;
-        r[ground_] = 0.0;
-    }
-    return r;
+void StateOperator::balance(Eigen::MatrixXd& R) const {
+    if (!kernel_) return;
+    const Vector& z = *kernel_;
+    R -= z * ((z.transpose() * R) / z.squaredNorm());
+    R.row(ground_).setZero();
 }
 
 Vector StateOperator::solve(Vector r) const {
@@ -46,11 +44,7 @@ Vector StateOperator::solve(Vector r) const {
 }
 
 Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
-    if (kernel_) {
-        const Vector& z = *kernel_;
-        R -= z * ((z.transpose() * R) / z.squaredNorm());
-        R.row(ground_).setZero();
-    }
+    balance(R);
     rhs_solves_ += static_cast<int>(R.cols());
     Eigen::MatrixXd X;
     if (cholesky_) {
@@ -66,18 +60,20 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
     return X;
 }
 
-Vector StateOperator::solve_transposed(Vector v) const {
-    if (cholesky_) return solve(std::move(v));  // symmetric: the same factorisation
+Vector StateOperator::solve_transposed(Vector v) const { return solve_transposed_block(Eigen::MatrixXd(std::move(v))).col(0); }
+
+Eigen::MatrixXd StateOperator::solve_transposed_block(Eigen::MatrixXd V) const {
+    if (cholesky_) return solve_block(std::move(V));  // symmetric: the same factorisation
     if (!lu_transposed_) {
         lu_transposed_ = std::make_unique<Eigen::SparseLU<SparseMatrix>>(SparseMatrix(grounded_.transpose()));
         ++factorizations_;
         if (lu_transposed_->info() != Eigen::Success) throw std::runtime_error("the state operator's transpose is singular");
     }
-    v = balanced(std::move(v));
-    ++rhs_solves_;
-    Vector p = lu_transposed_->solve(v);
-    if (kernel_) p[ground_] = 0.0;
-    return p;
+    balance(V);
+    rhs_solves_ += static_cast<int>(V.cols());
+    Eigen::MatrixXd P = lu_transposed_->solve(V);
+    if (kernel_) P.row(ground_).setZero();
+    return P;
 }
 
 }  // namespace madcones::control

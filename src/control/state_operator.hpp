@@ -32,6 +32,7 @@ public:
     Vector solve_transposed(Vector v) const;
     // Column by column, as one block solve (each column counts as a right-hand side).
     Eigen::MatrixXd solve_block(Eigen::MatrixXd R) const;
+    Eigen::MatrixXd solve_transposed_block(Eigen::MatrixXd V) const;
 
     // A Cholesky factor (not an LU): what the low-rank backend requires.
     bool has_cholesky() const { return cholesky_ != nullptr; }
@@ -47,7 +48,7 @@ public:
     int rhs_solves() const { return rhs_solves_; }  // every right-hand side solved (both directions)
 
 private:
-    Vector balanced(Vector r) const;
+    void balance(Eigen::MatrixXd& R) const;
     void factorize_lu() const;
 
     std::optional<Vector> kernel_;

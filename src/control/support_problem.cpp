@@ -1,9 +1,12 @@
 #include "control/support_problem.hpp"
 
+#include "control/updatable_cholesky.hpp"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_map>
 
 namespace madcones::control {
 
@@ -27,7 +30,8 @@ std::pair<double, double> subdifferential(double c, double lo, double hi, double
 // stays feasible and the objective never increases, so it cannot cycle the way a primal–dual
 // active-set iteration can on these dense Gram matrices. Working set: free atoms with a sign
 // (their term is the linear c_i s_i x_i on an orthant), the others fixed at 0 or a bound.
-SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0, double nu0, int max_iterations) {
+SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0, double nu0, int max_iterations,
+                                      UpdatableCholesky* factor_cache) {
     const int s = static_cast<int>(P.b.size());
     const bool balance = P.z.has_value();
     SupportSolution out;
@@ -64,25 +68,82 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
     const double tol = 1e-13 * (P.b.lpNorm<Eigen::Infinity>() + P.cost.cwiseAbs().maxCoeff() + 1e-300);
     const int bulk_limit = max_iterations / 2;
 
+    // The factor of H_FF follows the free set from iteration to iteration (one append or
+    // removal per change instead of a refactorisation), and from call to call through
+    // `factor_cache`; it holds keys (P.keys, or positions), so it survives the caller's
+    // renumbering of the support. `factor_ok` false: rebuild it.
+    UpdatableCholesky local_factor;
+    UpdatableCholesky& factor = factor_cache ? *factor_cache : local_factor;
+    auto key = [&](int i) { return P.keys.empty() ? i : P.keys[i]; };
+    std::unordered_map<int, int> position;
+    for (int i = 0; i < s; ++i) position.emplace(key(i), i);
+    auto position_in_factor = [&](int k) {
+        const auto it = position.find(factor.order()[k]);
+        return it == position.end() ? -1 : it->second;
+    };
+    bool factor_ok = true;
+    // H x_fixed (x on the fixed atoms, 0 on the free ones), kept by column updates: fixed atoms
+    // change one at a time, and a product with H per iteration was most of the time at
+    // thousands of atoms. Recomputed now and then against drift.
+    Vector fixed_value = Vector::Zero(s), H_fixed = Vector::Zero(s);
+    int column_updates = s;  // forces the first full product
+
     for (out.iterations = 0; out.iterations < max_iterations; ++out.iterations) {
+        // Bring the factor to the current free set: drop who left, append who joined. Many
+        // removals cost more than a new factor (each is O(f²), a new factor f³/3).
+        int leaving = 0;
+        for (int k = 0; k < factor.size(); ++k) {
+            const int i = position_in_factor(k);
+            leaving += i < 0 || sign[i] == 0;
+        }
+        if (!factor_ok || 4 * leaving > factor.size()) factor.clear();
+        for (int k = factor.size() - 1; k >= 0; --k) {
+            const int i = position_in_factor(k);
+            if (i < 0 || sign[i] == 0) factor.remove_at(k);
+        }
+        factor_ok = true;
         std::vector<int> free;
-        for (int i = 0; i < s; ++i)
-            if (sign[i] != 0) free.push_back(i);
+        for (int k = 0; k < factor.size(); ++k) free.push_back(position_in_factor(k));
+        {
+            std::vector<char> in_factor(s, 0);
+            for (int i : free) in_factor[i] = 1;
+            for (int i = 0; i < s && factor_ok; ++i) {
+                if (sign[i] == 0 || in_factor[i]) continue;
+                Vector column(factor.size());
+                for (int a = 0; a < factor.size(); ++a) column[a] = P.H(free[a], i);
+                factor_ok = factor.append(key(i), column, P.H(i, i));
+                if (factor_ok) free.push_back(i);
+            }
+        }
+        if (!factor_ok) {  // singular in effect: the dense path below, on every free atom
+            free.clear();
+            for (int i = 0; i < s; ++i)
+                if (sign[i] != 0) free.push_back(i);
+        }
         const int f = static_cast<int>(free.size());
         // The minimiser x̂ on the working set (fixed atoms at their values).
         Vector xhat = x;
         for (int i : free) xhat[i] = 0.0;
-        const Vector H_fixed = P.H * xhat;
+        if (column_updates >= s) {
+            fixed_value = xhat;
+            H_fixed = P.H * xhat;
+            column_updates = 0;
+        } else {
+            for (int i = 0; i < s; ++i)
+                if (xhat[i] != fixed_value[i]) {
+                    H_fixed += (xhat[i] - fixed_value[i]) * P.H.col(i);
+                    fixed_value[i] = xhat[i];
+                    ++column_updates;
+                }
+        }
         double nu = out.nu;
         if (f > 0) {
-            // H_FF x_F = r − ν z_F with z_Fᵀx_F = β': Cholesky of the Gram block (positive
+            // H_FF x_F = r − ν z_F with z_Fᵀx_F = β': the factor of the Gram block (positive
             // definite for distinct atoms) and the Schur complement of the balance; pivoted QR
             // of the bordered matrix if the block is singular (an atom repeated in effect).
-            Eigen::MatrixXd Hff(f, f);
             Vector r(f), zf(f);
             for (int a = 0; a < f; ++a) {
                 const int i = free[a];
-                for (int c = 0; c < f; ++c) Hff(a, c) = P.H(i, free[c]);
                 r[a] = P.b[i] - P.cost[i] * sign[i] - H_fixed[i];
                 zf[a] = balance ? (*P.z)[i] : 0.0;
             }
@@ -94,12 +155,11 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                 target = P.beta - fixed_balance;
             }
             Vector xf;
-            const Eigen::LLT<Eigen::MatrixXd> llt(Hff);
-            bool solved = llt.info() == Eigen::Success;
+            bool solved = factor_ok;
             if (solved) {
-                xf = llt.solve(r);
+                xf = factor.solve(r);
                 if (balance) {
-                    const Vector w = llt.solve(zf);
+                    const Vector w = factor.solve(zf);
                     const double zw = zf.dot(w);
                     solved = zw > 0 && std::isfinite(zw);
                     if (solved) {
@@ -108,12 +168,14 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                     }
                 }
                 solved = solved && xf.allFinite();
+                factor_ok = solved;
             }
             if (!solved) {
                 const int dim = f + (balance ? 1 : 0);
                 Eigen::MatrixXd M = Eigen::MatrixXd::Zero(dim, dim);
                 Vector rr(dim);
-                M.topLeftCorner(f, f) = Hff;
+                for (int a = 0; a < f; ++a)
+                    for (int c = 0; c < f; ++c) M(a, c) = P.H(free[a], free[c]);
                 rr.head(f) = r;
                 if (balance) {
                     M.block(0, f, f, 1) = zf;

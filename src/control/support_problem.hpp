@@ -10,8 +10,10 @@
 // (the previous support's solution, new atoms at 0) make that a few iterations.
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "control/linear_algebra.hpp"
+#include "control/updatable_cholesky.hpp"
 
 namespace madcones::control {
 
@@ -20,6 +22,9 @@ struct SupportProblem {
     Vector b, cost, lower, upper;
     std::optional<Vector> z;  // kernel balance zᵀx = beta
     double beta = 0;
+    // Stable names of the atoms (the caller's indices), for a factor cache that outlives
+    // one call; empty: positions 0..s−1.
+    std::vector<int> keys;
 };
 
 struct SupportSolution {
@@ -30,7 +35,12 @@ struct SupportSolution {
     std::string failure;  // why not, if not
 };
 
-SupportSolution solve_support_problem(const SupportProblem& problem, const Vector& x0, double nu0, int max_iterations);
+// `factor_cache`, if given, carries the Cholesky factor of the free atoms' Gram block from
+// one call to the next (the active-point solver's support changes by a few atoms between
+// calls; the factor is updated, not recomputed). It must only ever see one H (same keys,
+// same entries).
+SupportSolution solve_support_problem(const SupportProblem& problem, const Vector& x0, double nu0, int max_iterations,
+                                      UpdatableCholesky* factor_cache = nullptr);
 
 // The interval ∂r_i(x) of r = c|·| + indicator([lo, hi]) at x (infinite ends at the bounds).
 std::pair<double, double> subdifferential(double c, double lo, double hi, double x);
