@@ -3,9 +3,11 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <numeric>
 #include <stdexcept>
 
+#include "control/active_point_session.hpp"
 #include "control/atom_responses.hpp"
 #include "control/certificate.hpp"
 #include "control/state_operator.hpp"
@@ -34,7 +36,8 @@ std::string active_point_unsupported(const ControlProblem& p) {
     return {};
 }
 
-SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions& options, const InitialGuess& initial) {
+SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions& options, const InitialGuess& initial,
+                               ActivePointSession* session) {
     const auto t0 = Clock::now();
     p.check();
     if (const std::string why = active_point_unsupported(p); !why.empty())
@@ -42,8 +45,16 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     const auto& R = static_cast<const WeightedL1WithBounds&>(*p.regularizer);
     const int n = p.size();
     const Vector &cost = R.cost(), &lower = R.lower(), &upper = R.upper();
-    const StateOperator op(p.A, p.kernel);
-    AtomResponses responses(p, op, options.gram_memory_bytes);
+    std::unique_ptr<ActivePointSession> own_session;
+    if (!session) {
+        own_session = std::make_unique<ActivePointSession>(p, options.gram_memory_bytes);
+        session = own_session.get();
+    } else if (!session->serves(p)) {
+        throw std::invalid_argument("solve_active_point: the session was made for another problem (A, W, f, y_d or kernel differ)");
+    }
+    const StateOperator& op = session->state_operator();
+    AtomResponses& responses = session->responses();
+    const int rhs_solves_before = op.rhs_solves(), forgotten_before = responses.forgotten();
     const bool balance = op.has_kernel();
     const double beta = balance ? op.kernel().dot(p.f) : 0.0;
     const double scale = std::max(p.f.lpNorm<Eigen::Infinity>(), 1e-300);
@@ -205,14 +216,14 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     }
     result.solver = "pdap";
     result.outer_iterations = static_cast<int>(result.history.size());
-    result.factorizations = op.factorizations();
-    result.rhs_solves = op.rhs_solves();
-    result.linear_solves = op.rhs_solves();
+    result.factorizations = session->take_unreported_factorizations();
+    result.rhs_solves = op.rhs_solves() - rhs_solves_before;
+    result.linear_solves = result.rhs_solves;
     result.seconds = seconds_since(t0);
-    result.backend_counters = {{"factorizations", op.factorizations()},
-                               {"rhs_solves", op.rhs_solves()},
+    result.backend_counters = {{"factorizations", result.factorizations},
+                               {"rhs_solves", result.rhs_solves},
                                {"atoms_met", responses.met()},
-                               {"atoms_forgotten", responses.forgotten()}};
+                               {"atoms_forgotten", responses.forgotten() - forgotten_before}};
     return result;
 }
 

@@ -39,7 +39,13 @@ struct ActivePointOptions {
 // Whether solve_active_point accepts the problem; if not, why.
 std::string active_point_unsupported(const ControlProblem& problem);
 
+class ActivePointSession;
+
+// `session` (active_point_session.hpp), if given, supplies the factorisation of A and the Gram
+// cache, and keeps what this solve adds for the next one; it must serve `problem` (else
+// std::invalid_argument). The counts in the result (factorizations, rhs_solves) are this
+// solve's own.
 SolveResult solve_active_point(const ControlProblem& problem, const ActivePointOptions& options = {},
-                               const InitialGuess& initial = {});
+                               const InitialGuess& initial = {}, ActivePointSession* session = nullptr);
 
 }  // namespace madcones::control

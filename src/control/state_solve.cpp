@@ -5,7 +5,9 @@
 
 namespace madcones::control {
 
-StateSolver::StateSolver(const ControlProblem& p) : problem_(p), operator_(p.A, p.kernel) {}
+StateSolver::StateSolver(const ControlProblem& p) : problem_(p), own_(std::in_place, p.A, p.kernel), operator_(&*own_) {}
+
+StateSolver::StateSolver(const ControlProblem& p, const StateOperator& op) : problem_(p), operator_(&op) {}
 
 Vector StateSolver::solve(const Vector& mu) const {
     const ControlProblem& p = problem_;
@@ -20,7 +22,7 @@ Vector StateSolver::solve(const Vector& mu) const {
             throw std::invalid_argument("solve_state: the control does not balance the kernel (zᵀ(f − μ) = " +
                                         std::to_string(imbalance) + ", relative " + std::to_string(imbalance / scale) + ")");
     }
-    Vector u = operator_.solve(rhs);
+    Vector u = operator_->solve(rhs);
     if (p.kernel) {
         const Vector& z = *p.kernel;
         const Vector Wz = p.W.cwiseProduct(z);

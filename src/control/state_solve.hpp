@@ -6,6 +6,8 @@
 #include "control/control_problem.hpp"
 #include "control/state_operator.hpp"
 
+#include <optional>
+
 namespace madcones::control {
 
 class StateSolver {
@@ -14,14 +16,20 @@ public:
     // positive definite, else a sparse LU). Throws std::runtime_error if A is singular beyond
     // its declared kernel.
     explicit StateSolver(const ControlProblem& problem);
+    // Borrows a factorisation of the problem's A (which must outlive the solver).
+    StateSolver(const ControlProblem& problem, const StateOperator& op);
+    // Not copied or moved: operator_ may point into own_.
+    StateSolver(const StateSolver&) = delete;
+    StateSolver& operator=(const StateSolver&) = delete;
     // Throws std::invalid_argument if zᵀ(f − Bμ) ≠ 0 beyond round-off (no state exists).
     Vector solve(const Vector& mu) const;
 
-    const StateOperator& state_operator() const { return operator_; }
+    const StateOperator& state_operator() const { return *operator_; }
 
 private:
     const ControlProblem& problem_;
-    StateOperator operator_;
+    std::optional<StateOperator> own_;
+    const StateOperator* operator_;
 };
 
 // One state, with a factorisation of its own.

@@ -4,6 +4,7 @@
 
 #include "cgal_mesh.hpp"
 #include "control/active_point.hpp"
+#include "control/active_point_session.hpp"
 #include "control/backend_factory.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/feature_size.hpp"
@@ -121,4 +122,31 @@ TEST_CASE("active point: problems it does not handle are refused with the reason
     CHECK_THROWS_WITH(solve_with("pdap", *problem), Catch::Contains("the active-point solver does not apply"));
     auto foil = problems::make_cone_problem("l1-foil", *cow->geometry, problems::ConeSettings{});
     CHECK_THAT(control::active_point_unsupported(foil->control_problem()), Catch::Contains("control operator"));
+}
+
+TEST_CASE("active point: a session shares one factorisation and the Gram cache across λ", "[cones][active-point]") {
+    auto cow = test::load_cgal("cow.off");
+    problems::ConeSettings s;
+    s.lambda = 0.5;
+    auto first = problems::make_cone_problem("auto", *cow->geometry, s);
+    s.lambda = 0.2;
+    auto second = problems::make_cone_problem("auto", *cow->geometry, s);
+    control::ActivePointSession session(first->control_problem());
+    REQUIRE(session.serves(second->control_problem()));  // only the regularizer differs
+    const auto a = control::solve_active_point(first->control_problem(), {}, {}, &session);
+    const auto b = control::solve_active_point(second->control_problem(), {}, {}, &session);
+    const auto fresh = control::solve_active_point(second->control_problem());
+    REQUIRE(a.converged);
+    REQUIRE(b.converged);
+    CHECK(a.factorizations == 1);  // the session's, made before it
+    CHECK(b.factorizations == 0);
+    CHECK(fresh.factorizations == 1);
+    CHECK(b.certificate.primal == Approx(fresh.certificate.primal).epsilon(1e-12));
+    // The atoms the first solve met are not solved again.
+    CHECK(b.rhs_solves < fresh.rhs_solves);
+    // A problem with other data is refused.
+    auto lion = test::load_cgal("lion-head.off");
+    auto other = problems::make_cone_problem("auto", *lion->geometry, s);
+    CHECK_FALSE(session.serves(other->control_problem()));
+    CHECK_THROWS_WITH(control::solve_active_point(other->control_problem(), {}, {}, &session), Catch::Contains("another problem"));
 }

@@ -36,9 +36,11 @@ bool several(const ConeCluster& c) { return c.members.size() > 1; }
 }  // namespace
 
 MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu, double raw_energy,
-                          std::vector<ConeCluster>& clusters, const MergeOptions& o) {
+                          std::vector<ConeCluster>& clusters, const MergeOptions& o,
+                          const control::StateOperator* state_operator) {
     const double allowance = o.energy_tolerance * std::max(raw_energy, 0.0) + o.energy_floor;
-    const control::StateSolver state(problem.control_problem());
+    const control::StateSolver state = state_operator ? control::StateSolver(problem.control_problem(), *state_operator)
+                                                      : control::StateSolver(problem.control_problem());
     auto energy_of = [&](const std::vector<Cone>& cones, fem::Vector* mu_out = nullptr, fem::Vector* u_out = nullptr) {
         fem::Vector mu = control_with_cones(problem, cones, raw_mu);
         fem::Vector u = state.solve(mu);

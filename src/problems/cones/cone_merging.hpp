@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "problems/cones/cone_extraction.hpp"
+#include "control/state_operator.hpp"
 #include "problems/cones/cone_problem.hpp"
 
 namespace madcones::problems {
@@ -35,8 +36,10 @@ struct MergedState {
 
 // Decides `clusters[k].merge` (and `kept_apart`) for the convex optimum `raw_mu` (engine
 // vector, boundary-data sites kept as they are) of energy `raw_energy`; returns the merged state.
+// `state_operator`, if given, is a factorisation of the problem's A to solve with (else one is made).
 MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu, double raw_energy,
-                          std::vector<ConeCluster>& clusters, const MergeOptions& options = {});
+                          std::vector<ConeCluster>& clusters, const MergeOptions& options = {},
+                          const control::StateOperator* state_operator = nullptr);
 
 // Engine control vector for a cone set, keeping the boundary-data sites of `reference`.
 fem::Vector control_with_cones(const ConeProblem& problem, const std::vector<Cone>& cones, const fem::Vector& reference);

@@ -26,7 +26,7 @@ ConeConfiguration configuration(const ConeProblem& p, std::vector<Cone> cones, c
 
 Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                   const std::vector<int>& support, const control::InitialGuess& start,
-                                  const control::SolverOptions& solver) {
+                                  const control::SolverOptions& solver, control::ActivePointSession* session) {
     // On a fixed support the problem is a linear one in disguise (support sites free,
     // others pinned at 0): Stage II alone from a nearby state finishes in a step or two.
     control::SolverOptions opt = solver;
@@ -34,7 +34,8 @@ Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSol
     opt.gammas.clear();
     auto solve_on = [&](const std::vector<int>& capped) {
         Reoptimized out;
-        out.solve = control::solve(problem.restricted_to_support(support, capped, kUsableAngleCap), backend, opt, start);
+        const control::ControlProblem restricted = problem.restricted_to_support(support, capped, kUsableAngleCap);
+        out.solve = session ? control::solve_active_point(restricted, {}, start, session) : control::solve(restricted, backend, opt, start);
         if (!out.solve.converged) throw std::runtime_error("re-optimisation did not converge");
         const fem::Vector cone_angles = problem.fields(out.solve).mu;
         std::vector<Cone> cones;
@@ -65,10 +66,14 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     // active faces, whose columns of B become linearly dependent as the active set moves:
     // PDAS breaks down. The foil stops at the smallest γ; its certificate says how close that is.
     if (problem.control_problem().has_control_operator()) solver.stage2 = false;
+    std::shared_ptr<control::ActivePointSession> session;
     if (options.method == "pdap") {
+        session = options.session && options.session->serves(problem.control_problem())
+                      ? options.session
+                      : std::make_shared<control::ActivePointSession>(problem.control_problem());
         control::ActivePointOptions ap;
         ap.monitor = options.solver.monitor;
-        r.solve = control::solve_active_point(problem.control_problem(), ap, options.initial);
+        r.solve = control::solve_active_point(problem.control_problem(), ap, options.initial, session.get());
     } else {
         r.solve = control::solve(problem.control_problem(), backend, solver, options.initial);
     }
@@ -94,7 +99,8 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
 
     // Merged cones: the clusters whose merge costs (almost) nothing, state re-solved with the
     // same boundary data (no optimisation).
-    MergedState merged = decide_merges(problem, r.solve.mu, r.raw.energy, r.clusters, options.merge);
+    MergedState merged = decide_merges(problem, r.solve.mu, r.raw.energy, r.clusters, options.merge,
+                                       session ? &session->state_operator() : nullptr);
     const fem::Vector mu_merged = merged.mu;
     r.merged = configuration(problem, merged.cones, merged.u, fem::Vector::Zero(mu_merged.size()), mu_merged);
 
@@ -108,7 +114,8 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     for (const Cone& c : r.merged.cones) support.push_back(c.vertex);
     try {
         Reoptimized re = reoptimize_on_support(problem, backend, support,
-                                               control::InitialGuess{r.solve.u, r.solve.phi, mu_merged}, options.solver);
+                                               control::InitialGuess{r.solve.u, r.solve.phi, mu_merged}, options.solver,
+                                               session.get());
         r.reoptimized = std::move(re.configuration);
         r.reoptimization_linear_solves = re.solve.linear_solves;
         r.reoptimized_state = control::InitialGuess{re.solve.u, re.solve.phi, re.solve.mu};

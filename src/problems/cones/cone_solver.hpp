@@ -3,9 +3,11 @@
 // extraction, cluster merging with the energy change it causes, and (optionally) the
 // re-optimisation of the angles on the merged support. Every configuration is reported with
 // its energy, so a user sees what merging cost and what re-optimising recovered.
+#include <memory>
 #include <numbers>
 #include <optional>
 
+#include "control/active_point_session.hpp"
 #include "control/newton_system.hpp"
 #include "problems/cones/cone_extraction.hpp"
 #include "problems/cones/cone_merging.hpp"
@@ -23,6 +25,9 @@ struct ConeSolveOptions {
     bool reoptimize = true;         // re-optimise the angles on the merged support
     MergeOptions merge;             // which clusters become one cone (cone_merging.hpp)
     control::InitialGuess initial;  // warm start of the convex solve (e.g. multires.hpp); empty: zero
+    // pdap: the factorisation and Gram cache to solve with and to extend (a λ path, budgets);
+    // empty (or made for another problem): solve_cones makes its own for this solve.
+    std::shared_ptr<control::ActivePointSession> session;
 };
 
 // A cone set with the fields and energy it produces (every other control at its optimum).
@@ -62,9 +67,11 @@ struct Reoptimized {
     ConeConfiguration configuration;
     control::SolveResult solve;
 };
+// With `session` the restricted problem is solved by the active-point method on that
+// factorisation (the Gram rows of the support are usually cached already), else by SSN.
 Reoptimized reoptimize_on_support(const ConeProblem& problem, control::LinearSolverBackend& backend,
                                   const std::vector<int>& support, const control::InitialGuess& start,
-                                  const control::SolverOptions& solver);
+                                  const control::SolverOptions& solver, control::ActivePointSession* session = nullptr);
 
 ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend& backend,
                        const ConeSolveOptions& options = {});
