@@ -6,6 +6,7 @@ namespace madcones::control {
 
 void CholmodBackend::setup(const ControlProblem& problem) {
     reduced_ = std::make_unique<ReducedSystem>(problem);
+    solves_ = 0;
     cholesky_.analyzePattern(reduced_->pattern());
     if (cholesky_.info() != Eigen::Success) throw std::runtime_error("cholmod: symbolic analysis failed");
 }
@@ -16,6 +17,7 @@ NewtonStep CholmodBackend::solve(const NewtonSystem& system) {
     if (cholesky_.info() != Eigen::Success)
         throw std::runtime_error("cholmod: the reduced Newton matrix is not positive definite");
     const Vector dphi = cholesky_.solve(reduced.rhs);
+    ++solves_;
     return reduced_->recover(system, dphi);
 }
 

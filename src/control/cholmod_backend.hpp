@@ -15,10 +15,12 @@ public:
     std::string name() const override { return "cholmod"; }
     void setup(const ControlProblem& problem) override;
     NewtonStep solve(const NewtonSystem& system) override;
+    SolveCounts solve_counts() const override { return {solves_, solves_}; }  // one factorisation and one solve per step
 
 private:
     std::unique_ptr<ReducedSystem> reduced_;
     Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower> cholesky_;
+    int solves_ = 0;
 };
 
 }  // namespace madcones::control

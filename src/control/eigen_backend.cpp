@@ -8,6 +8,7 @@ void EigenUnreducedBackend::setup(const ControlProblem& problem) {
     problem_ = &problem;
     analysed_size_ = 0;
     analysed_nonzeros_ = -1;
+    solves_ = 0;
 }
 
 SparseMatrix EigenUnreducedBackend::assemble(const NewtonSystem& s) const {
@@ -59,6 +60,7 @@ NewtonStep EigenUnreducedBackend::solve(const NewtonSystem& s) {
     }
     lu_.factorize(J);
     if (lu_.info() != Eigen::Success) throw std::runtime_error("eigen: SparseLU factorisation failed: " + lu_.lastErrorMessage());
+    ++solves_;
     Vector rhs(J.rows());
     NewtonStep step;
     if (s.regularized_stage) {

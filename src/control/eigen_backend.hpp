@@ -16,6 +16,7 @@ public:
     std::string name() const override { return "eigen"; }
     void setup(const ControlProblem& problem) override;
     NewtonStep solve(const NewtonSystem& system) override;
+    SolveCounts solve_counts() const override { return {solves_, solves_}; }  // one LU and one solve per step
 
 private:
     SparseMatrix assemble(const NewtonSystem& system) const;
@@ -23,6 +24,7 @@ private:
     Eigen::SparseLU<SparseMatrix, Eigen::COLAMDOrdering<int>> lu_;
     int analysed_size_ = 0;          // 2n or 2n + m: the form whose ordering lu_ holds
     Eigen::Index analysed_nonzeros_ = -1;
+    int solves_ = 0;
 };
 
 }  // namespace madcones::control

@@ -45,6 +45,8 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     bordered_steps_ = factorized_steps_ = columns_computed_ = refinement_rounds_ = 0;
     column_total_seconds_ = factor_total_seconds_ = 0;
     reused_setup_ = reuse;
+    a_factorizations_since_setup_ = 0;
+    a_rhs_solves_at_setup_ = reuse && a_operator_ ? a_operator_->rhs_solves() : 0;
     if (reuse) return;
 
     const SparseMatrix& A = problem.A;
@@ -60,6 +62,7 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     // Grounding (a singular A) and the factorisation are StateOperator's, shared with the
     // active-point solver and the state solves.
     a_operator_ = std::make_unique<StateOperator>(A, problem.kernel);
+    a_factorizations_since_setup_ = a_operator_->factorizations();
     if (!a_operator_->has_cholesky())
         throw std::runtime_error("lowrank backend: the Cholesky factorisation of A failed (A not positive definite?)");
     a_factor_nonzeros_ = a_operator_->factor_nonzeros();
@@ -72,6 +75,11 @@ void LowRankBackend::setup(const ControlProblem& problem) {
     factored_A_.makeCompressed();
     factored_W_ = problem.W;
     has_factor_ = true;
+}
+
+LinearSolverBackend::SolveCounts LowRankBackend::solve_counts() const {
+    const int a_solves = a_operator_ ? a_operator_->rhs_solves() - a_rhs_solves_at_setup_ : 0;
+    return {a_factorizations_since_setup_ + factorized_steps_, a_solves + factorized_steps_};
 }
 
 std::vector<std::pair<std::string, double>> LowRankBackend::counters() const {

@@ -50,8 +50,12 @@ public:
     int columns_computed() const { return columns_computed_; }
     int refinement_rounds() const { return refinement_rounds_; }
     std::vector<std::pair<std::string, double>> counters() const override;
+    // A's factorisation (unless a previous setup's was reused) and each factorised step's K;
+    // every column block and refinement solve with A, and each factorised step's solve.
+    SolveCounts solve_counts() const override;
 
 private:
+    int a_factorizations_since_setup_ = 0, a_rhs_solves_at_setup_ = 0;
     // K⁻¹ y column by column (a generalised inverse with a kernel).
     Eigen::MatrixXd apply_G(const Eigen::MatrixXd& y) const;
     Eigen::MatrixXd apply_A_inverse(const Eigen::MatrixXd& y) const;  // grounded, W-orthogonal to z

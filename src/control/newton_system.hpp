@@ -38,6 +38,13 @@ public:
     // What the backend did since its last setup(), as named counts (steps by path, columns,
     // refinement rounds …) for benchmarks and the results file; empty if it has nothing to say.
     virtual std::vector<std::pair<std::string, double>> counters() const { return {}; }
+    // The two counts every solver reports (solver_options.hpp: SolveResult), since setup():
+    // numeric factorisations of any matrix, and right-hand sides solved with a factorisation
+    // (a block of k columns counts k). −1: the backend cannot say (an iterative solver).
+    struct SolveCounts {
+        int factorizations = -1, rhs_solves = -1;
+    };
+    virtual SolveCounts solve_counts() const { return {}; }
 };
 
 }  // namespace madcones::control

@@ -253,4 +253,12 @@ int PetscBackend::last_iterations() const { return impl_ ? impl_->last_iteration
 long PetscBackend::total_iterations() const { return impl_ ? impl_->total_iterations : 0; }
 int PetscBackend::solves() const { return impl_ ? impl_->solves : 0; }
 
+LinearSolverBackend::SolveCounts PetscBackend::solve_counts() const {
+    if (!impl_) return {0, 0};
+    PC pc = nullptr;
+    MADCONES_PETSC_CHECK(KSPGetPC(impl_->ksp, &pc));
+    if (is_factor_pc(pc)) return {impl_->solves, impl_->solves};
+    return {0, -1};
+}
+
 }  // namespace madcones::control

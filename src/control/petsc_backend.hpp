@@ -41,6 +41,9 @@ public:
     int last_iterations() const;             // KSP iterations of the last solve
     long total_iterations() const;           // summed over the solves since setup()
     int solves() const;                      // solves since setup()
+    // A factorising PC (lu, cholesky): one factorisation and one solve per step; an
+    // iterative one: no factorisations, and the right-hand sides are not solved with one (−1).
+    SolveCounts solve_counts() const override;
 
 private:
     struct Impl;

@@ -451,6 +451,9 @@ SolveResult solve(const ControlProblem& problem, LinearSolverBackend& backend, c
     result.mu = std::move(x.mu);
     result.certificate = certify(problem, result.u, result.phi, result.mu);
     result.backend_counters = backend.counters();
+    const LinearSolverBackend::SolveCounts counts = backend.solve_counts();
+    result.factorizations = counts.factorizations;
+    result.rhs_solves = counts.rhs_solves;
     result.outer_iterations = static_cast<int>(result.history.size());
     result.seconds = seconds_since(t0);
     return result;

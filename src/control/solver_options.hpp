@@ -55,8 +55,10 @@ struct SolverOptions {
 struct SolveResult {
     Vector u, phi, mu;
     // Which solver family ran, and counts comparable across them: outer iterations (Newton
-    // iterations of every stage for "ssn", support updates for "pdap"); for "pdap" also the
-    // factorisations of A and the right-hand sides solved with them (−1: not counted).
+    // iterations of every stage for "ssn", support updates for "pdap"), numeric factorisations
+    // of any matrix (A, K or the unreduced Newton matrix), and right-hand sides solved with a
+    // factorisation, a block of k columns counting k (−1: not counted, e.g. an iterative
+    // PETSc preconditioner).
     std::string solver = "ssn";
     int outer_iterations = 0;
     int factorizations = -1, rhs_solves = -1;

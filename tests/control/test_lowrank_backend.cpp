@@ -99,6 +99,13 @@ TEST_CASE("lowrank backend: whole solves agree with CHOLMOD and reuse cached col
     int active_total = 0;
     for (const auto& h : b.history) active_total += h.num_positive + h.num_negative;
     CHECK(lowrank.columns_computed() < active_total);
+    // The solver-independent counts: CHOLMOD factorises K and solves once per Newton system;
+    // lowrank factorises A once plus K on its factorised steps, and its bordered steps solve
+    // blocks of columns with A.
+    CHECK(a.factorizations == a.linear_solves);
+    CHECK(a.rhs_solves == a.linear_solves);
+    CHECK(b.factorizations == 1 + lowrank.factorized_steps());
+    CHECK(b.rhs_solves >= 2 * lowrank.columns_computed());  // G e_i = A⁻¹WA⁻¹e_i: two solves per column
 }
 
 TEST_CASE("lowrank backend: a second solve with the same operators keeps the factor and the columns", "[control][lowrank]") {
