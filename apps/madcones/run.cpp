@@ -54,6 +54,7 @@ void print_summary(std::FILE* out, const ComponentRun& run) {
     std::fprintf(out, "  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",
                  r.solve.converged ? "converged" : "NOT CONVERGED", r.solve.linear_solves, r.solve.seconds,
                  r.solve.solve_seconds);
+    if (!r.solve.note.empty()) std::fprintf(out, "  note        %s\n", r.solve.note.c_str());
     std::fprintf(out, "  optimality  objective %.10g, duality gap %.2e (relative %.1e), KKT residual %.1e\n", c.primal, c.gap,
                  c.relative_gap(), c.kkt_residual());
     std::fprintf(out, "  optimum     %s, %s, energy %.10g\n", plural(r.raw.cones.size(), "cone").c_str(), angles(r.raw).c_str(),
@@ -188,6 +189,7 @@ JsonObject json_solve(const ComponentRun& run) {
         .add("kkt_residual", c.kkt_residual())
         .add("linear_solves", r.solve.linear_solves)
         .add("solver", r.solve.solver)
+        .add("solver_note", r.solve.note)
         .add("outer_iterations", r.solve.outer_iterations)
         .add("factorizations", r.solve.factorizations)
         .add("rhs_solves", r.solve.rhs_solves)

@@ -188,6 +188,16 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             }
         }
         rec.changes = inserted + dropped;
+        const double support_cap = options.max_support_fraction * n;
+        if (!done && options.max_support_fraction > 0 && support.size() > 1000 && static_cast<double>(support.size()) > support_cap) {
+            if (options.monitor) options.monitor(rec);
+            result.history.push_back(rec);
+            result.stopped_early = true;
+            result.note = "the support grew to " + std::to_string(support.size()) + " of " + std::to_string(n) +
+                          " controls (more than " + std::to_string(static_cast<int>(100 * options.max_support_fraction)) +
+                          " %): not a sparse optimum";
+            break;
+        }
         if (options.monitor) options.monitor(rec);
         result.history.push_back(rec);
         if (done) {

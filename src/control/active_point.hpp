@@ -33,6 +33,11 @@ struct ActivePointOptions {
     // Memory for the Gram matrix among the atoms met (atom_responses.hpp); beyond it, atoms
     // outside the support are forgotten and solved again if they return.
     double gram_memory_bytes = 2e9;
+    // Stop (stopped_early, a note) once the support holds more than this fraction of the
+    // controls (and more than 1000 atoms): the optimum is then not sparse — cheese.off, genus
+    // 133, wants negative cones on 70 % of its vertices — and the dense support problem costs
+    // more than a Newton method over all controls (solve_cones hands over to SSN). 0: never.
+    double max_support_fraction = 0.25;
     std::function<void(const IterationRecord&)> monitor;
 };
 

@@ -73,6 +73,10 @@ struct SolveResult {
     bool converged = false;
     std::string backend;
     std::vector<std::pair<std::string, double>> backend_counters;  // LinearSolverBackend::counters()
+    // Why the solver stopped early on purpose, or what a caller did about it (e.g. the
+    // active-point solver's support outgrew a sparse problem and SSN finished); "" if nothing.
+    std::string note;
+    bool stopped_early = false;  // not converged because the solver chose to stop (see `note`)
 };
 
 // Warm start (e.g. from a coarser level); empty vectors mean zero.

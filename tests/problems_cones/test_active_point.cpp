@@ -150,3 +150,21 @@ TEST_CASE("active point: a session shares one factorisation and the Gram cache a
     CHECK_FALSE(session.serves(other->control_problem()));
     CHECK_THROWS_WITH(control::solve_active_point(other->control_problem(), {}, {}, &session), Catch::Contains("another problem"));
 }
+
+TEST_CASE("active point: a support beyond a quarter of the vertices hands over to SSN", "[cones][active-point]") {
+    // cheese.off: genus 133, the optimum has negative cones on 70 % of the vertices.
+    auto cheese = test::load_cgal("cheese.off");
+    auto problem = problems::make_cone_problem("auto", *cheese->geometry, problems::ConeSettings{});
+    const auto pdap = solve_with("pdap", *problem), ssn = solve_with("ssn", *problem);
+    REQUIRE(pdap.solve.converged);
+    CHECK(pdap.solve.solver == "pdap+ssn");
+    CHECK_THAT(pdap.solve.note, Catch::Contains("not a sparse optimum"));
+    CHECK(pdap.objective() == Approx(ssn.objective()).epsilon(1e-9));
+    CHECK(pdap.raw.cones.size() == ssn.raw.cones.size());
+    CHECK(pdap.raw.cones.size() > cheese->mesh.num_vertices() / 2);
+    // The generic solver itself only stops, and says so.
+    const auto alone = control::solve_active_point(problem->control_problem());
+    CHECK_FALSE(alone.converged);
+    CHECK(alone.stopped_early);
+    CHECK(alone.mu.size() == problem->control_problem().size());
+}

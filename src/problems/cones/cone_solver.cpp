@@ -74,6 +74,21 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
         control::ActivePointOptions ap;
         ap.monitor = options.solver.monitor;
         r.solve = control::solve_active_point(problem.control_problem(), ap, options.initial, session.get());
+        if (r.solve.stopped_early) {
+            // Not a sparse optimum: SSN from the active-point iterate (its cost does not grow
+            // with the support). The counts are summed, the note says what happened.
+            const control::SolveResult first = std::move(r.solve);
+            r.solve = control::solve(problem.control_problem(), backend, solver, control::InitialGuess{first.u, first.phi, first.mu});
+            r.solve.note = "pdap stopped after " + std::to_string(first.outer_iterations) + " iterations (" + first.note +
+                           "); ssn finished from its iterate";
+            r.solve.outer_iterations += first.outer_iterations;
+            r.solve.seconds += first.seconds;
+            r.solve.linear_solves += first.linear_solves;
+            if (r.solve.factorizations >= 0) r.solve.factorizations += first.factorizations;
+            if (r.solve.rhs_solves >= 0) r.solve.rhs_solves += first.rhs_solves;
+            r.solve.solver = "pdap+ssn";
+            session.reset();  // the post-processing below uses the backend
+        }
     } else {
         r.solve = control::solve(problem.control_problem(), backend, solver, options.initial);
     }
