@@ -98,6 +98,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     double nu = 0;
     Vector mu = Vector::Zero(n);
     UpdatableCholesky factor;  // of the free atoms' Gram block, kept across support problems
+    std::vector<int> previous_kept;
     for (int outer = 0; outer <= options.max_iterations; ++outer) {
         // 4. The support problem, exactly.
         const int s = static_cast<int>(support.size());
@@ -139,6 +140,10 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             x_kept[static_cast<Eigen::Index>(kept.size())] = sol.x[a];
             kept.push_back(support[a]);
         }
+        // Stagnation: every atom inserted last time came out zero again. At round-off level
+        // (the violation just above the tolerance, 1.2M-face bunny00) that repeats forever.
+        const bool stagnant = outer > 0 && kept == previous_kept;
+        previous_kept = kept;
         support = kept;
         x_support = x_kept.head(static_cast<Eigen::Index>(kept.size()));
 
@@ -204,8 +209,8 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             result.converged = true;
             break;
         }
-        if (inserted == 0 && outer > 0) {
-            // Nothing to insert, yet not certified: the support problem was solved with Gram
+        if ((inserted == 0 || stagnant) && outer > 0) {
+            // Nothing to insert (or only atoms that do not stay), yet not certified: the support problem was solved with Gram
             // rows whose round-off (thousands of atoms) exceeds the tolerance. Defect correction:
             // move b by the difference between the fresh φ and the model's on the support and
             // solve again (a few rounds at most), then report what the certificate says.

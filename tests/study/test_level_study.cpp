@@ -52,12 +52,16 @@ TEST_CASE("a level study records each level as an independent solve_cones would"
         const fem::MeshGeometry geo(unit, top);
         problems::ConeSettings settings;
         const auto problem = problems::make_cone_problem("dirichlet", geo, settings);
-        auto backend = control::make_backend("cholmod");
+        auto backend = control::make_backend("lowrank");
         const problems::ConeResult direct = problems::solve_cones(*problem, *backend);
         CHECK(r.objective == Approx(direct.objective()).epsilon(1e-12));
         CHECK(r.energy_raw == Approx(direct.raw.energy).epsilon(1e-12));
         CHECK(r.energy_final == Approx(direct.final_configuration().energy).epsilon(1e-10));
         CHECK(r.linear_solves == direct.solve.linear_solves);
+        CHECK(r.solver == "ssn");
+        CHECK(r.outer_iterations == direct.solve.outer_iterations);
+        CHECK(r.factorizations == direct.solve.factorizations);
+        CHECK(r.rhs_solves == direct.solve.rhs_solves);
         CHECK(r.raw_cones.size() == direct.raw.cones.size());
         CHECK(r.final_cones.size() == direct.final_configuration().cones.size());
         CHECK(r.unit_mesh.num_vertices() == unit.num_vertices());
@@ -106,6 +110,9 @@ TEST_CASE("the study file holds the levels and the summary", "[study]") {
             CHECK(f.read_int_attribute(g, "vertices") == r.unit_mesh.num_vertices());
             CHECK(vertices[k] == r.unit_mesh.num_vertices());
             CHECK(f.read_int_attribute(g, "stage2_iterations") == r.stage2_iterations);
+            CHECK(f.read_int_attribute(g, "outer_iterations") == r.outer_iterations);
+            CHECK(f.read_int_attribute(g, "rhs_solves") == r.rhs_solves);
+            CHECK(f.read_table_column_int("/summary", "outer_iterations")[k] == r.outer_iterations);
             CHECK(f.read_matrix(g + "/mesh/positions").rows() == r.unit_mesh.num_vertices());
             CHECK(f.read_matrix_int(g + "/mesh/triangles").rows() == r.unit_mesh.num_triangles());
             const auto steps = f.read_table_column_int(g + "/newton_per_gamma", "newton_steps");
@@ -122,6 +129,7 @@ TEST_CASE("the study file holds the levels and the summary", "[study]") {
             for (size_t i = 0; i < v.size(); ++i) CHECK(x[i] == r.unit_mesh.positions(v[i], 0));
         }
         CHECK(f.read_double_attribute("/summary", "linear_solves_spread") == s.summary.linear_solves_spread);
+        CHECK(f.read_double_attribute("/summary", "outer_iterations_spread") == s.summary.outer_iterations_spread);
         CHECK(f.has_attribute("/summary", "energy_rate"));
     }
     // A directory that does not exist: the write fails and leaves nothing anywhere.

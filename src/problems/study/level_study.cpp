@@ -5,7 +5,7 @@
 namespace madcones::problems::study {
 
 LevelStudySummary summarize_levels(const std::vector<SolveRecord>& levels) {
-    std::vector<double> h, objective, energy, energy_final, stage2, solves, newton;
+    std::vector<double> h, objective, energy, energy_final, stage2, solves, newton, outer;
     LevelStudySummary s;
     s.all_converged = true;
     for (const auto& r : levels) {
@@ -15,6 +15,7 @@ LevelStudySummary summarize_levels(const std::vector<SolveRecord>& levels) {
         energy_final.push_back(r.energy_final);
         stage2.push_back(r.stage2_iterations);
         solves.push_back(r.linear_solves);
+        outer.push_back(r.outer_iterations);
         newton.push_back(r.max_newton_per_gamma);
         s.all_converged = s.all_converged && r.converged;
     }
@@ -23,6 +24,7 @@ LevelStudySummary summarize_levels(const std::vector<SolveRecord>& levels) {
     s.energy_final_rate = successive_difference_rate(h, energy_final);
     s.stage2_spread = relative_spread(stage2);
     s.linear_solves_spread = relative_spread(solves);
+    s.outer_iterations_spread = relative_spread(outer);
     s.max_newton_spread = relative_spread(newton);
     const auto d = successive_differences(objective);
     s.objective_differences_decrease = d.size() >= 2;

@@ -13,6 +13,7 @@ namespace madcones::problems::study {
 struct LevelStudySummary {
     RateFit objective_rate, energy_rate, energy_final_rate;  // against h_mean
     double stage2_spread = 0, linear_solves_spread = 0, max_newton_spread = 0;  // relative_spread
+    double outer_iterations_spread = 0;
     bool objective_differences_decrease = false;  // strictly, over all consecutive pairs
     bool all_converged = false;
 };

@@ -52,6 +52,10 @@ SolveRecord make_solve_record(fem::SurfaceMesh unit_mesh, double length_scale, c
             s.max_newton_per_gamma = std::max(s.max_newton_per_gamma, g.newton_steps);
     }
     s.linear_solves = r.solve.linear_solves;
+    s.solver = r.solve.solver;
+    s.outer_iterations = r.solve.outer_iterations;
+    s.factorizations = r.solve.factorizations;
+    s.rhs_solves = r.solve.rhs_solves;
     s.reoptimization_linear_solves = r.reoptimization_linear_solves;
     s.rejected_gammas = r.solve.rejected_gammas;
     s.schedule_extensions = r.solve.schedule_extensions;

@@ -41,6 +41,10 @@ struct SolveRecord {
     int linear_solves = 0;         // convex solve (on this mesh)
     int reoptimization_linear_solves = 0;
     int rejected_gammas = 0, schedule_extensions = 0;
+    // Counts comparable across the convex solvers (control::SolveResult): the solver that ran,
+    // its outer iterations, factorisations and right-hand sides solved (−1: not counted).
+    std::string solver;
+    int outer_iterations = 0, factorizations = -1, rhs_solves = -1;
 
     double objective = 0, energy_raw = 0, energy_final = 0;
     double absolute_angle_raw = 0, absolute_angle_final = 0;  // Σ|φ|

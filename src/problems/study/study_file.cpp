@@ -93,6 +93,10 @@ void write_record(io::Hdf5File& f, const std::string& g, const SolveRecord& r) {
     f.set_attribute(g, "kkt_residual", r.kkt_residual);
     f.set_attribute(g, "converged", I(r.converged));
     f.set_attribute(g, "linear_solves", I(r.linear_solves));
+    f.set_attribute(g, "solver", r.solver);
+    f.set_attribute(g, "outer_iterations", I(r.outer_iterations));
+    f.set_attribute(g, "factorizations", I(r.factorizations));
+    f.set_attribute(g, "rhs_solves", I(r.rhs_solves));
     f.set_attribute(g, "reoptimization_linear_solves", I(r.reoptimization_linear_solves));
     f.set_attribute(g, "stage2_iterations", I(r.stage2_iterations));
     f.set_attribute(g, "max_newton_per_gamma", I(r.max_newton_per_gamma));
@@ -130,7 +134,7 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
         f.set_attribute("/", "variant", study.levels.front().variant);
         f.set_attribute("/", "backend", study.levels.front().backend);
     }
-    std::vector<int> level, vertices, faces, stage2, solves, newton, cones_raw, cones_final, converged;
+    std::vector<int> level, vertices, faces, stage2, solves, outer, rhs, newton, cones_raw, cones_final, converged;
     std::vector<double> h, target, objective, dobj, energy, denergy, energy_final, angle_raw, angle_final, match, gap,
         rgap, seconds;
     const auto& L = study.levels;
@@ -144,6 +148,8 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
         faces.push_back(r.unit_mesh.num_triangles());
         stage2.push_back(r.stage2_iterations);
         solves.push_back(r.linear_solves);
+        outer.push_back(r.outer_iterations);
+        rhs.push_back(r.rhs_solves);
         newton.push_back(r.max_newton_per_gamma);
         objective.push_back(r.objective);
         dobj.push_back(k + 1 < L.size() ? std::abs(r.objective - L[k + 1].objective) : kNaN);
@@ -167,6 +173,8 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
                                {"faces", faces},
                                {"stage2_iterations", stage2},
                                {"linear_solves", solves},
+                               {"outer_iterations", outer},
+                               {"rhs_solves", rhs},
                                {"max_newton_per_gamma", newton},
                                {"objective", objective},
                                {"objective_difference", dobj},
@@ -188,6 +196,7 @@ void write_level_study(const std::filesystem::path& path, const LevelStudy& stud
     set_rate(f, "energy_final", s.energy_final_rate);
     f.set_attribute("/summary", "stage2_iterations_spread", s.stage2_spread);
     f.set_attribute("/summary", "linear_solves_spread", s.linear_solves_spread);
+    f.set_attribute("/summary", "outer_iterations_spread", s.outer_iterations_spread);
     f.set_attribute("/summary", "max_newton_per_gamma_spread", s.max_newton_spread);
     f.set_attribute("/summary", "objective_differences_decrease", I(s.objective_differences_decrease));
     f.set_attribute("/summary", "all_converged", I(s.all_converged));

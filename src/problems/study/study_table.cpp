@@ -41,15 +41,15 @@ std::string format_level_line(int k, const SolveRecord& r) {
 
 std::string format_level_table(const LevelStudy& study) {
     const auto& L = study.levels;
-    std::string s = format("%5s %9s %8s %8s %8s %7s %9s %16s %9s %14s %11s %9s %9s %8s\n", "level", "h", "V", "F",
-                           "StageII", "solves", "maxN/γ", "objective", "|ΔO|", "energy_final", "cones", "max_move", "gap",
+    std::string s = format("%5s %9s %8s %8s %8s %7s %6s %9s %16s %9s %14s %11s %9s %9s %8s\n", "level", "h", "V", "F",
+                           "StageII", "solves", "outer", "maxN/γ", "objective", "|ΔO|", "energy_final", "cones", "max_move", "gap",
                            "seconds");
     for (size_t k = 0; k < L.size(); ++k) {
         const auto& r = L[k];
         const double d = k > 0 ? std::abs(r.objective - L[k - 1].objective) : NAN;
-        s += format("%5zu %9.5f %8d %8d %8d %7d %9d %16.10f %9.2e %14.10f %5zu/%-5zu %9.2e %9.1e %8.2f%s\n", k, r.h_mean,
+        s += format("%5zu %9.5f %8d %8d %8d %7d %6d %9d %16.10f %9.2e %14.10f %5zu/%-5zu %9.2e %9.1e %8.2f%s\n", k, r.h_mean,
                     r.unit_mesh.num_vertices(), r.unit_mesh.num_triangles(), r.stage2_iterations, r.linear_solves,
-                    r.max_newton_per_gamma, r.objective, d, r.energy_final, r.raw_cones.size(), r.final_cones.size(),
+                    r.outer_iterations, r.max_newton_per_gamma, r.objective, d, r.energy_final, r.raw_cones.size(), r.final_cones.size(),
                     max_distance(r), r.duality_gap, r.seconds, r.converged ? "" : "  NOT CONVERGED");
     }
     const auto& m = study.summary;
@@ -57,8 +57,9 @@ std::string format_level_table(const LevelStudy& study) {
          "  final cone of the previous level (unit-area mesh)\n";
     s += "  observed rate p (|x_k − x_{k+1}| ≈ C h_k^p): objective " + rate(m.objective_rate) + ", energy " +
          rate(m.energy_rate) + ", final energy " + rate(m.energy_final_rate) + "\n";
-    s += format("  spread (max − min)/min over the levels: Stage II %.0f%%, linear solves %.0f%%, max Newton/γ %.0f%%\n",
-                100 * m.stage2_spread, 100 * m.linear_solves_spread, 100 * m.max_newton_spread);
+    s += format("  spread (max − min)/min over the levels: Stage II %.0f%%, linear solves %.0f%%, outer iterations %.0f%%, "
+                "max Newton/γ %.0f%%\n",
+                100 * m.stage2_spread, 100 * m.linear_solves_spread, 100 * m.outer_iterations_spread, 100 * m.max_newton_spread);
     s += std::string("  successive objective differences ") +
          (m.objective_differences_decrease ? "decrease" : "do NOT decrease") + "\n";
     return s;
