@@ -147,6 +147,7 @@ std::string json_budget(const problems::BudgetResult& b) {
             .add("converged", c.converged)
             .add("warm_start", c.warm)
             .add("linear_solves", c.linear_solves)
+            .add("factorizations", c.factorizations)
             .add("seconds", c.seconds)
             .add("meets_budget", c.meets);
         list += (k ? ", " : "") + j.str();

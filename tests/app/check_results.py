@@ -27,7 +27,7 @@ def check_budget(f, n):
     p = b["path"][...]
     check(list(p.dtype.names) == ["origin", "lambda", "raw_cones", "final_cones", "energy", "rms_u", "raw_rms_u",
                                   "abs_angle_sum_over_pi", "objective", "duality_gap", "relative_duality_gap",
-                                  "converged", "warm_start", "linear_solves", "seconds", "meets_budget"],
+                                  "converged", "warm_start", "linear_solves", "factorizations", "seconds", "meets_budget"],
           "budget path columns")
     check(len(p) > 0 and 0 <= b.attrs["winner"] < len(p), "budget winner indexes the path")
     check(np.all(np.abs(p["relative_duality_gap"]) <= 1e-9), "every candidate certified")

@@ -45,7 +45,8 @@ struct Budget {
     problems::BudgetResult result;
 };
 
-Budget run_budget(const std::string& mesh_name, const std::string& variant, problems::BudgetOptions options) {
+Budget run_budget(const std::string& mesh_name, const std::string& variant, problems::BudgetOptions options,
+                  const std::string& method = "ssn") {
     Budget b;
     b.mesh = test::load_cgal(mesh_name);
     b.variant = variant;
@@ -57,7 +58,9 @@ Budget run_budget(const std::string& mesh_name, const std::string& variant, prob
         s.lambda = lambda;
         return problems::make_cone_problem(variant, geo, s);
     };
-    b.result = problems::solve_cone_budget(cb, *b.backend, problems::ConeSolveOptions{}, options);
+    problems::ConeSolveOptions so;
+    so.method = method;
+    b.result = problems::solve_cone_budget(cb, *b.backend, so, options);
     return b;
 }
 
@@ -480,5 +483,33 @@ TEST_CASE("reweighted rounds are certified and never make the budget's answer wo
         // The reported numbers are the final configuration's, on the winner's (possibly weighted) problem.
         CHECK(problems::rms_log_scale(*with.result.problem, with.result.result.final_configuration().fields) ==
               Approx(with.result.final_rms_u).epsilon(1e-12));
+    }
+}
+
+TEST_CASE("cone budgets on the active-point solver: the same answer as on SSN", "[cones][budget][active-point]") {
+    for (bool rms : {false, true}) {
+        problems::BudgetOptions o = rms ? rms_budget(0.2) : problems::BudgetOptions{};
+        if (!rms) {
+            o.kind = problems::BudgetOptions::Kind::max_cones;
+            o.max_cones = 8;
+        }
+        INFO((rms ? "--max-rms-u 0.2" : "--cones 8"));
+        const Budget ssn = run_budget("cow.off", "auto", o), pdap = run_budget("cow.off", "auto", o, "pdap");
+        REQUIRE(ssn.result.met);
+        REQUIRE(pdap.result.met);
+        CHECK(pdap.result.result.solve.solver == "pdap");
+        const auto& a = ssn.result.result.final_configuration();
+        const auto& b = pdap.result.result.final_configuration();
+        REQUIRE(a.cones.size() == b.cones.size());
+        for (size_t k = 0; k < a.cones.size(); ++k) {
+            CHECK(a.cones[k].vertex == b.cones[k].vertex);
+            CHECK(b.cones[k].angle == Approx(a.cones[k].angle).margin(1e-8));
+        }
+        CHECK(b.energy == Approx(a.energy).epsilon(1e-9));
+        CHECK(pdap.result.final_rms_u == Approx(ssn.result.final_rms_u).epsilon(1e-9));
+        // One factorisation for the whole λ path: the candidates after the first report none.
+        int factorizations = 0;
+        for (size_t k = 0; k < pdap.result.path.size(); ++k) factorizations += pdap.result.path[k].factorizations;
+        CHECK(factorizations == 1);
     }
 }

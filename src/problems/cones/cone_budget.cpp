@@ -8,6 +8,7 @@
 #include <optional>
 #include <stdexcept>
 
+#include "control/active_point.hpp"
 #include "problems/cones/removal_model.hpp"
 #include "problems/cones/reweighting.hpp"
 #include "problems/cones/variant_factory.hpp"
@@ -37,6 +38,16 @@ public:
     Search(const BudgetCallbacks& cb, control::LinearSolverBackend& backend, const ConeSolveOptions& so,
            const BudgetOptions& o)
         : cb_(cb), backend_(backend), so_(so), o_(o) {}
+    // pdap: every candidate, re-optimisation and greedy step of the search poses the same
+    // A, W, f (only λ, weights and supports change), so one session — one factorisation, one
+    // Gram cache — serves them all (control/active_point_session.hpp).
+    void share_session(const ConeProblem& p) {
+        if (so_.method == "pdap" && !so_.session && control::active_point_unsupported(p.control_problem()).empty())
+            so_.session = std::make_shared<control::ActivePointSession>(p.control_problem());
+    }
+    control::ActivePointSession* session_for(const ConeProblem& p) const {
+        return so_.session && so_.session->serves(p.control_problem()) ? so_.session.get() : nullptr;
+    }
 
     BudgetResult run() {
         const auto t0 = Clock::now();
@@ -52,6 +63,10 @@ public:
 private:
     bool meets(int cones, double rms) const {
         return o_.kind == BudgetOptions::Kind::max_rms_u ? rms <= o_.max_rms_u : cones <= o_.max_cones;
+    }
+
+    static void add_factorizations(BudgetCandidate& c, const control::SolveResult& s) {
+        c.factorizations = c.factorizations < 0 || s.factorizations < 0 ? -1 : c.factorizations + s.factorizations;
     }
 
     // Nearest stored candidate in log λ: the warm start that has least to change.
@@ -90,6 +105,7 @@ private:
             c.reweight_epsilon = round->weights.epsilon;
         }
         const int from = !o_.warm_start ? -1 : factor ? warm_from : nearest(lambda);
+        share_session(*s.problem);
         int solves = 0;
         bool done = false;
         if (from >= 0) {
@@ -101,12 +117,14 @@ private:
             w.initial = control::InitialGuess{prev.solve.u, scaled_phi(from, *s.problem, s.factor, lambda), prev.solve.mu};
             s.result = solve_cones(*s.problem, backend_, w);
             solves += s.result.solve.linear_solves;
+            add_factorizations(c, s.result.solve);
             done = s.result.solve.converged;
             c.warm = done;
         }
         if (!done) {
             s.result = cb_.cold_solve ? cb_.cold_solve(*s.problem, so_) : solve_cones(*s.problem, backend_, so_);
             solves += s.result.solve.linear_solves;
+            add_factorizations(c, s.result.solve);
         }
         const ConeResult& r = s.result;
         const ConeConfiguration& fin = r.final_configuration();
@@ -311,11 +329,11 @@ private:
                 std::vector<int> v;
                 for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
                 if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
-                                          grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false))
+                                          grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false, session_for(*st.problem)))
                     return Outcome{std::move(*g), i, false};
             }
             return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
-                                          target, o_.batch_fraction, out_.greedy, cb_.on_greedy),
+                                          target, o_.batch_fraction, out_.greedy, cb_.on_greedy, false, session_for(*st.problem)),
                            i, false};
         }
         std::vector<int> support;
@@ -326,7 +344,8 @@ private:
         try {
             const auto t0 = Clock::now();
             Reoptimized re = reoptimize_on_support(*st.problem, backend_, support,
-                                                   control::InitialGuess{r.solve.u, r.solve.phi, r.solve.mu}, so_.solver);
+                                                   control::InitialGuess{r.solve.u, r.solve.phi, r.solve.mu}, so_.solver,
+                                                   session_for(*st.problem));
             GreedyStep s0;
             s0.start_candidate = i;
             s0.start_raw = true;
@@ -345,10 +364,10 @@ private:
             if (o_.exact_removal && RemovalModel::applicable(*st.problem))
                 if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target,
                                           grow_limit(), o_.exchange, out_.greedy,
-                                          cb_.on_greedy, true))
+                                          cb_.on_greedy, true, session_for(*st.problem)))
                     return Outcome{std::move(*g), i, true};
             GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
-                                             o_.batch_fraction, out_.greedy, cb_.on_greedy, true);
+                                             o_.batch_fraction, out_.greedy, cb_.on_greedy, true, session_for(*st.problem));
             return Outcome{std::move(g), i, true};
         } catch (const std::exception&) {
             return std::nullopt;
@@ -554,7 +573,7 @@ private:
 
     const BudgetCallbacks& cb_;
     control::LinearSolverBackend& backend_;
-    const ConeSolveOptions& so_;
+    ConeSolveOptions so_;  // a copy: the search adds its session
     const BudgetOptions& o_;
     BudgetResult out_;
     std::vector<Stored> store_;
@@ -605,7 +624,8 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
-                                          const std::function<void(const GreedyStep&)>& on_step, bool start_raw) {
+                                          const std::function<void(const GreedyStep&)>& on_step, bool start_raw,
+                                          control::ActivePointSession* session) {
     auto t0 = Clock::now();
     auto record = [&](GreedyStep st) {
         st.start_candidate = start_candidate;
@@ -620,7 +640,8 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
         const int chi = problem.geometry().topology().euler_characteristic();
         const bool needs_a_cone = problem.control_problem().kernel && !has_boundary_sites(problem) && chi != 0;
         auto engine = [&](const std::vector<int>& support, const fem::Vector& mu) {
-            return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver);
+            return reoptimize_on_support(problem, backend, support, control::InitialGuess{m.engine_u(), start_state.phi, mu}, solver,
+                                         session);
         };
         // Growth first, if the start breaks the rule or has fewer than `target` cones (a forward
         // start): the best cone at a time, as the inverse of the cheapest removal. The limit keeps
@@ -727,7 +748,7 @@ GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBa
                              const control::SolverOptions& solver, int start_candidate,
                              const std::function<bool(int, double)>& keep, int target, double batch_fraction,
                              std::vector<GreedyStep>& steps, const std::function<void(const GreedyStep&)>& on_step,
-                             bool start_raw) {
+                             bool start_raw, control::ActivePointSession* session) {
     GreedyOutcome cur{start, start_state, rms_log_scale(problem, start.fields)};
     const int chi = problem.geometry().topology().euler_characteristic();
     const bool needs_a_cone = problem.control_problem().kernel && !has_boundary_sites(problem) && chi != 0;
@@ -766,7 +787,8 @@ GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBa
             if (!gone[j]) support.push_back(cones[j].vertex);
         for (int v : support) mu[problem.site_of_vertex(v)] += removed_angle / static_cast<double>(support.size());
         try {
-            Reoptimized re = reoptimize_on_support(problem, backend, support, control::InitialGuess{cur.state.u, cur.state.phi, mu}, solver);
+            Reoptimized re = reoptimize_on_support(problem, backend, support, control::InitialGuess{cur.state.u, cur.state.phi, mu}, solver,
+                                                   session);
             st.energy = re.configuration.energy;
             st.rms_u = rms_log_scale(problem, re.configuration.fields);
             st.absolute_angle = re.configuration.absolute_angle;

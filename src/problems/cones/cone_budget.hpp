@@ -108,6 +108,9 @@ struct BudgetCandidate {
     double objective = 0, duality_gap = 0, relative_gap = 0;
     bool converged = false, warm = false;
     int linear_solves = 0;
+    // Factorisations this candidate paid (its solves, warm and cold; −1 if a solver could not
+    // say). With pdap the search shares one factorisation: the first candidate reports it.
+    int factorizations = 0;
     double seconds = 0;
     bool usable = true;  // no final cone of angle defect ≥ 2π (else never within the budget)
     bool meets = false;  // within the budget
@@ -182,13 +185,16 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const control::SolverOptions& solver, int start_candidate,
                                           const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
-                                          const std::function<void(const GreedyStep&)>& on_step, bool start_raw);
+                                          const std::function<void(const GreedyStep&)>& on_step, bool start_raw,
+                                          control::ActivePointSession* session = nullptr);
 
+// `session` (both functions): re-optimise on supports by the active-point method on its
+// factorisation (reoptimize_on_support) instead of SSN with `backend`.
 GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBackend& backend,
                              const ConeConfiguration& start, const control::InitialGuess& start_state,
                              const control::SolverOptions& solver, int start_candidate,
                              const std::function<bool(int cones, double rms_u)>& keep, int target,
                              double batch_fraction, std::vector<GreedyStep>& steps, const std::function<void(const GreedyStep&)>& on_step,
-                             bool start_raw = false);
+                             bool start_raw = false, control::ActivePointSession* session = nullptr);
 
 }  // namespace madcones::problems

@@ -23,7 +23,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
     f.set_attribute("/budget", "reason", b.reason);
     f.set_attribute("/budget", "seconds", b.seconds);
 
-    std::vector<int> origin, raw, fin, conv, warm, solves, meets;
+    std::vector<int> origin, raw, fin, conv, warm, solves, factorizations, meets;
     std::vector<double> lambda, energy, rms_u, raw_rms, angle, obj, gap, rgap, secs;
     for (const auto& c : b.path) {
         origin.push_back(c.origin == "path" ? 0 : c.origin == "bisection" ? 1 : c.origin == "deep" ? 2 : 3);
@@ -40,6 +40,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
         conv.push_back(c.converged);
         warm.push_back(c.warm);
         solves.push_back(c.linear_solves);
+        factorizations.push_back(c.factorizations);
         secs.push_back(c.seconds);
         meets.push_back(c.meets);
     }
@@ -57,6 +58,7 @@ void write_budget_group(io::Hdf5File& f, const BudgetResult& b) {
                                    {"converged", conv},
                                    {"warm_start", warm},
                                    {"linear_solves", solves},
+                                   {"factorizations", factorizations},
                                    {"seconds", secs},
                                    {"meets_budget", meets}});
     f.set_attribute("/budget/path", "description",
