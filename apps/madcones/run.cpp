@@ -411,6 +411,9 @@ int run(const RunOptions& o) {
     read_options.several_components = true;  // each is solved on its own (doc/components.md)
     const fem::SurfaceMesh mesh = io::read_mesh(o.input, &report, read_options);
     for (const auto& w : report.warnings) std::cerr << "madcones: warning: " << w << "\n";
+    if (o.multires && o.solver == "pdap")
+        std::cerr << "madcones: warning: --multires only adds time with --solver pdap (the same optimum, reached without a "
+                     "continuation to warm-start; doc/multires.md)\n";
     const io::VertexNumbering numbering(report, o.one_based ? 1 : 0);
     Selection sel = select_components(o, mesh, numbering);
 

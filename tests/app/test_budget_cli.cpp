@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "../run_command.hpp"
+#include "json_number.hpp"
 
 namespace fs = std::filesystem;
 
@@ -16,11 +17,7 @@ std::string mesh(const char* name) { return std::string(MADCONES_CGAL_MESHES) + 
 
 fs::path fresh_dir(const std::string& name) { return madcones::test::fresh_directory(name); }
 
-double json_number(const std::string& json, const std::string& key) {
-    const auto p = json.find("\"" + key + "\": ");
-    REQUIRE(p != std::string::npos);
-    return std::stod(json.substr(p + key.size() + 4));
-}
+using madcones::test::json_number;
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "../run_command.hpp"
+#include "json_number.hpp"
 
 namespace fs = std::filesystem;
 
@@ -88,6 +89,16 @@ TEST_CASE("one-based output shifts the cone file's indices by one", "[app]") {
         return -1;
     };
     CHECK(first_cone((dir / "cow1.cones.txt").string()) == first_cone((dir / "cow0.cones.txt").string()) + 1);
+}
+
+TEST_CASE("multiresolution with the active-point solver: the same optimum, and a warning that it only adds time", "[app]") {
+    const Run plain = run(mesh("cow.off") + " -q --json --solver pdap");
+    const Run multires = run(mesh("cow.off") + " -q --json --solver pdap --multires");
+    REQUIRE(plain.status == 0);
+    REQUIRE(multires.status == 0);
+    CHECK(multires.err.find("warning: --multires only adds time with --solver pdap") != std::string::npos);
+    CHECK(plain.err.find("--multires only adds time") == std::string::npos);
+    CHECK(madcones::test::json_number(multires.out, "objective") == Approx(madcones::test::json_number(plain.out, "objective")).epsilon(1e-12));
 }
 
 TEST_CASE("the no-distortion mask is solved with the unreduced backend, chosen automatically", "[app]") {
