@@ -1,7 +1,7 @@
 // Source placement (doc/source-placement.md) on a sequence of mesh levels: a Gmsh mesh of
 // the square [-1/2, 1/2]² (or the unit disc) with target edge length h, then uniform
 // refinements. Prints one Markdown table row per level (the tables of
-// doc/source-placement.md); --verbose adds the snapped truth and every recovered cluster,
+// doc/source-placement.md), with the active-point solver's counts and objective beside SSN's; --verbose adds the snapped truth and every recovered cluster,
 // --history every Newton iteration.
 //
 //   source_placement_levels [--shape square|disc] [--h 0.1] [--levels 3] [--alpha 1e-4]
@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "control/active_point.hpp"
 #include "control/cholmod_backend.hpp"
 #include "control/semismooth_newton.hpp"
 #include "fem/refinement.hpp"
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
     for (const auto& s : kTruth) std::printf(" %+.1f at (%.2f, %.2f)", s.weight, s.position.x(), s.position.y());
     std::printf("\n\n| level | h (max edge) | vertices (interior) | Newton steps per γ + Stage II | max per γ | linear solves "
                 "| objective | rel. gap | KKT residual | recovered: mass @ centroid [distance to truth] | extra clusters (mass) "
-                "|\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+                "| pdap: outer it., right-hand sides, rel. objective diff. |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n");
     for (int level = 0; level < levels; ++level) {
         const fem::Topology top(mesh.triangles, mesh.num_vertices());
         const fem::MeshGeometry geo(mesh, top);
@@ -96,6 +97,9 @@ int main(int argc, char** argv) {
         control::ControlProblem cp = sp.control_problem();
         if (density) cp.regularization_weight = cp.W.cwiseInverse();
         const control::SolveResult r = control::solve(cp, backend, options);
+        // The active-point solver on the same problem (engine.md §10): the same optimum.
+        const control::SolveResult ap = control::solve_active_point(cp);
+        const double ap_diff = std::abs(ap.certificate.primal - r.certificate.primal) / std::abs(r.certificate.primal);
 
         std::string steps;
         int max_steps = 0;
@@ -138,9 +142,10 @@ int main(int argc, char** argv) {
         for (size_t k = 0; k < clusters.size(); ++k)
             if (!used[k]) ++extra, extra_mass += std::abs(clusters[k].weight);
         const auto& c = r.certificate;
-        std::printf("| %d | %.4f | %d (%d) | %s | %d | %d | %.6e | %.1e | %.1e | %s | %d (%.1e) |\n", level,
+        std::printf("| %d | %.4f | %d (%d) | %s | %d | %d | %.6e | %.1e | %.1e | %s | %d (%.1e) | %d, %d, %.1e%s |\n", level,
                     max_edge_length(geo), mesh.num_vertices(), sp.partition().num_interior(), steps.c_str(), max_steps,
-                    r.linear_solves, c.primal, c.relative_gap(), c.kkt_residual(), found.c_str(), extra, extra_mass);
+                    r.linear_solves, c.primal, c.relative_gap(), c.kkt_residual(), found.c_str(), extra, extra_mass,
+                    ap.outer_iterations, ap.rhs_solves, ap_diff, ap.converged ? "" : " NOT CONVERGED");
         if (verbose) {
             std::printf("    converged %d, %.3f s (%.3f s in the backend), tracking %.6e, total variation %.6f\n",
                         int(r.converged), r.seconds, r.solve_seconds, sp.tracking_error(r), sp.total_variation(r));

@@ -57,7 +57,9 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     const int rhs_solves_before = op.rhs_solves(), forgotten_before = responses.forgotten();
     const bool balance = op.has_kernel();
     const double beta = balance ? op.kernel().dot(p.f) : 0.0;
-    const double scale = std::max(p.f.lpNorm<Eigen::Infinity>(), 1e-300);
+    // The data scale in control units: the pre-dual's data g = f − A y_d (control_problem.hpp),
+    // which is f for the cone problems and −A y_d for source placement (f = 0).
+    const double scale = std::max((p.f - p.A * p.target()).lpNorm<Eigen::Infinity>(), 1e-300);
     // The support problem's linear term; corrected by defect correction (below) where the
     // cached Gram rows and the fresh adjoint disagree by round-off.
     Vector b_all = responses.data_gradient();

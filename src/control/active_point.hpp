@@ -24,7 +24,7 @@ namespace madcones::control {
 struct ActivePointOptions {
     int max_iterations = 200;         // outer iterations
     double gap_tolerance = 1e-12;     // relative duality gap
-    double tolerance = 1e-12;         // prox residual, relative to the data scale ‖f‖∞
+    double tolerance = 1e-12;         // prox residual, relative to the data scale ‖f − A y_d‖∞
     // When nothing is left to insert and defect correction cannot reach the tolerances above
     // (round-off of an ill-conditioned mesh), the solve still counts as converged if the
     // relative gap and the prox residual are within this.
