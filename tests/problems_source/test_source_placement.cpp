@@ -10,6 +10,7 @@
 #include <sstream>
 #include <vector>
 
+#include "control/active_point.hpp"
 #include "control/cholmod_backend.hpp"
 #include "control/semismooth_newton.hpp"
 #include "fem/refinement.hpp"
@@ -475,4 +476,21 @@ TEST_CASE("source placement rejects invalid input", "[problems][source]") {
     bent.positions(0, 2) = 0.1;
     const Level tilted(bent);
     CHECK_THROWS_AS(SourcePlacement(*tilted.geometry, fem::Vector::Zero(n), 1e-3), std::invalid_argument);
+}
+
+TEST_CASE("the active-point solver finds the same certified optimum on every level", "[problems][source][active-point]") {
+    // The engine's second solver family sees the same ControlProblem (engine.md §10); f = 0
+    // here, so its tolerances must come from the pre-dual data −A y_d, not from f.
+    const double alpha = GENERATE(1e-4, 1e-5);
+    for (const auto& level : square_levels()) {
+        const fem::MeshGeometry& geo = *level->geometry;
+        const SourcePlacement sp(geo, SourcePlacement::target_from_sources(geo, kTruth), alpha);
+        const control::SolveResult ssn = solve(sp), pdap = control::solve_active_point(sp.control_problem());
+        INFO("α = " << alpha << ", " << level->mesh.num_vertices() << " vertices");
+        require_certified(pdap);
+        CHECK(pdap.solver == "pdap");
+        CHECK(pdap.certificate.primal == Approx(ssn.certificate.primal).epsilon(1e-12));
+        CHECK(pdap.factorizations == 1);
+        CHECK(sp.sources(pdap).cwiseAbs().sum() == Approx(sp.sources(ssn).cwiseAbs().sum()).epsilon(1e-8));
+    }
 }
