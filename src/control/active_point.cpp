@@ -185,7 +185,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
                 if (peak) candidates.push_back(j);
             }
             std::sort(candidates.begin(), candidates.end(), [&](int a, int c) { return violation[a] > violation[c]; });
-            const size_t cap = std::max<size_t>(16, support.size());
+            const size_t cap = std::max<size_t>(options.min_insertions, support.size());
             for (size_t k = 0; k < candidates.size() && k < cap; ++k) inserted += add(candidates[k]);
             if (inserted == 0) {  // no separated peak: the largest violation off the support
                 int best = -1;

@@ -30,6 +30,11 @@ struct ActivePointOptions {
     // relative gap and the prox residual are within this.
     double accept_gap = 1e-9;
     int max_inner_iterations = 500;   // active-set iterations of one support problem
+    // Atoms inserted per iteration: at most max(min_insertions, |S|) of the violation's local
+    // maxima, so the support at most doubles. 1 was measured best: 16 inserted a dozen
+    // short-lived atoms into supports that end with 0–3 (torus levels: 12/14/40/40 right-hand
+    // sides against 10/10/10/10; armadillo 54 against 44) and saved at most two iterations.
+    int min_insertions = 1;
     // Memory for the Gram matrix among the atoms met (atom_responses.hpp); beyond it, atoms
     // outside the support are forgotten and solved again if they return.
     double gram_memory_bytes = 2e9;
