@@ -64,6 +64,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     // cached Gram rows and the fresh adjoint disagree by round-off.
     Vector b_all = responses.data_gradient();
     int refinements = 0;
+    double residual_before_round = 0;  // the prox residual when the last defect-correction round began
 
     // The support: warm start, or free sites plus enough atoms to carry the kernel balance.
     std::vector<int> support;
@@ -216,7 +217,11 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             // rows whose round-off (thousands of atoms) exceeds the tolerance. Defect correction:
             // move b by the difference between the fresh φ and the model's on the support and
             // solve again (a few rounds at most), then report what the certificate says.
-            if (refinements++ >= 3) {
+            // A round that did not halve the residual will not be followed by one that does: the
+            // floor is the state solves' own round-off (a 400k-vertex bull stalls at 3e-11).
+            const bool stalled = refinements > 0 && worst > 0.5 * residual_before_round;
+            residual_before_round = worst;
+            if (refinements++ >= 3 || stalled) {
                 // As close as round-off on this mesh allows: converged if the certificate still
                 // meets the acceptance bar (ill-conditioned meshes: mpi_triang.off, triceratops.off).
                 result.converged = std::abs(cert.relative_gap()) <= options.accept_gap && worst <= options.accept_gap * scale;
