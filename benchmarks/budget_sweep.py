@@ -5,21 +5,14 @@ mesh (final cones, RMS u and seconds of each budget, `seconds` of `--json`: read
 candidate and the greedy; no output files). A benchmark (timings), not a test.
     benchmarks/budget_sweep.py MADCONES MESH_DIR [--solver pdap] [--rms 0.2] [--cones 8,16,32] [--timeout S]"""
 import argparse
-import glob
-import json
 import os
-import subprocess
+
+from madcones_run import mesh_files, run_json
 
 
 def run(madcones, mesh, solver, budget, timeout):
-    cmd = [madcones, mesh, "--json", "-q", "--solver", solver] + budget
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, "timeout %g s" % timeout
-    if p.returncode not in (0, 4):  # 4: the budget could not be met (closest candidate written)
-        return None, (p.stderr.strip().splitlines() or ["exit %d" % p.returncode])[-1]
-    return json.loads(p.stdout), None
+    # 4: the budget could not be met (the closest candidate written)
+    return run_json(madcones, mesh, ["--solver", solver] + budget, timeout, ok_codes=(0, 4))
 
 
 def main():
@@ -32,7 +25,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=1200)
     a = ap.parse_args()
     counts = [int(c) for c in a.cones.split(",") if c]
-    meshes = sorted(m for ext in ("off", "obj", "ply", "stl") for m in glob.glob(os.path.join(a.mesh_dir, "*." + ext)))
+    meshes = mesh_files(a.mesh_dir)
     head = "| mesh | V | --max-rms-u %g: cones, RMS u, s | " % a.rms + " | ".join("--cones %d: RMS u, s" % c for c in counts) + " |"
     print(head)
     print("|---|---:|" + "---|" * (1 + len(counts)))

@@ -4,22 +4,15 @@ solves and time of `--solver ssn` and `--solver pdap`, and the worst relative di
 the objectives. A benchmark (timings), not a test.
     benchmarks/solver_sweep.py MADCONES MESH_DIR [--timeout S] [--variant V]"""
 import argparse
-import glob
-import json
 import os
-import subprocess
 import sys
+
+from madcones_run import mesh_files, run_json
 
 
 def run(madcones, mesh, solver, timeout, variant):
-    cmd = [madcones, mesh, "--json", "-q", "--solver", solver, "--variant", variant]
-    try:
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-    except subprocess.TimeoutExpired:
-        return None, "timeout"
-    if p.returncode not in (0, 3):
-        return None, (p.stderr.strip().splitlines() or ["exit %d" % p.returncode])[-1]
-    return json.loads(p.stdout), None
+    # 3: not converged (results still written, flagged)
+    return run_json(madcones, mesh, ["--solver", solver, "--variant", variant], timeout, ok_codes=(0, 3))
 
 
 def main():
@@ -29,7 +22,7 @@ def main():
     ap.add_argument("--timeout", type=float, default=300)
     ap.add_argument("--variant", default="auto")
     a = ap.parse_args()
-    meshes = sorted(m for ext in ("off", "obj", "ply", "stl") for m in glob.glob(os.path.join(a.mesh_dir, "*." + ext)))
+    meshes = mesh_files(a.mesh_dir)
     worst, rows = 0.0, 0
     print("%-34s %8s %6s  %-22s %-22s %9s" % ("mesh", "V", "cones", "ssn solves/s/gap", "pdap solves/s/gap", "rel diff"))
     for m in meshes:
