@@ -228,6 +228,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
                 break;
             }
             const Vector model = b_all - (balance ? Vector(nu * op.kernel()) : Vector::Zero(n));
+            responses.require(support);  // after a stagnant insertion the new atoms are not met yet
             for (size_t a = 0; a < support.size(); ++a) {
                 const int i = support[a];
                 double hx = 0;

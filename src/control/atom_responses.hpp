@@ -13,6 +13,7 @@
 // New atoms are solved as blocks of right-hand sides. When the matrix would outgrow its
 // memory cap, atoms outside the current support are forgotten (and solved again if they come
 // back).
+#include <cassert>
 #include <vector>
 
 #include "control/control_problem.hpp"
@@ -35,7 +36,10 @@ public:
     void require(const std::vector<int>& atoms);
     // H(atoms, atoms); every atom required.
     Eigen::MatrixXd gram(const std::vector<int>& atoms) const;
-    double gram(int i, int j) const { return G_(slot_[i], slot_[j]); }
+    double gram(int i, int j) const {
+        assert(slot_[i] >= 0 && slot_[j] >= 0 && "AtomResponses::gram: require() the atoms first");
+        return G_(slot_[i], slot_[j]);
+    }
 
     int met() const { return static_cast<int>(atom_of_slot_.size()); }
     int forgotten() const { return forgotten_; }  // atoms dropped by the memory cap
