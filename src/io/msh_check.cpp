@@ -237,6 +237,15 @@ private:
     void entities();
     void nodes();
     void elements();
+    // "$Nodes"/"$Elements" (MSH 4): block count, item count, minimum and maximum tag.
+    std::pair<std::uint64_t, std::uint64_t> section_header(const std::string& section, const std::string& item);
+    // One entity block's header: dimension, entity tag, `third` (parametric flag or element
+    // type), and its item count.
+    struct BlockHeader {
+        long long dim, third;
+        std::uint64_t n;
+    };
+    BlockHeader block_header(const char* third, const std::string& item);
     void nodes2();
     void elements2();
 
@@ -319,7 +328,7 @@ void MshWalker::entities() {
     }
 }
 
-void MshWalker::nodes() {
+std::pair<std::uint64_t, std::uint64_t> MshWalker::section_header(const std::string& section, const std::string& item) {
     std::uint64_t blocks, total;
     if (binary_) {
         blocks = size_t64();
@@ -327,28 +336,37 @@ void MshWalker::nodes() {
         size_t64();
         size_t64();
     } else {
-        blocks = size_token("$Nodes block count");
-        total = size_token("$Nodes node count");
-        size_token("minimum node tag");
-        size_token("maximum node tag");
+        blocks = size_token((section + " block count").c_str());
+        total = size_token((section + " " + item + " count").c_str());
+        size_token(("minimum " + item + " tag").c_str());
+        size_token(("maximum " + item + " tag").c_str());
     }
+    return {blocks, total};
+}
+
+MshWalker::BlockHeader MshWalker::block_header(const char* third, const std::string& item) {
+    BlockHeader h;
+    if (binary_) {
+        h.dim = int32();
+        int32();
+        h.third = int32();
+        h.n = size_t64();
+    } else {
+        h.dim = int_token("entity dimension");
+        int_token("entity tag");
+        h.third = int_token(third);
+        h.n = size_token(("block " + item + " count").c_str());
+    }
+    return h;
+}
+
+void MshWalker::nodes() {
+    const auto [blocks, total] = section_header("$Nodes", "node");
     bound(total, binary_ ? 32 : 8, "the $Nodes node count");
     bound(blocks, binary_ ? 20 : 8, "the $Nodes block count");
     std::uint64_t seen = 0;
     for (std::uint64_t b = 0; b < blocks; ++b) {
-        long long dim, parametric;
-        std::uint64_t n;
-        if (binary_) {
-            dim = int32();
-            int32();
-            parametric = int32();
-            n = size_t64();
-        } else {
-            dim = int_token("entity dimension");
-            int_token("entity tag");
-            parametric = int_token("parametric flag");
-            n = size_token("block node count");
-        }
+        const auto [dim, parametric, n] = block_header("parametric flag", "node");
         if (dim < 0 || dim > 3) fail("node block of entity dimension " + std::to_string(dim));
         if (parametric != 0 && parametric != 1) fail("node block parametric flag " + std::to_string(parametric));
         if (n > total - seen) fail("the node blocks hold more nodes than the $Nodes header's " + std::to_string(total));
@@ -365,35 +383,12 @@ void MshWalker::nodes() {
 }
 
 void MshWalker::elements() {
-    std::uint64_t blocks, total;
-    if (binary_) {
-        blocks = size_t64();
-        total = size_t64();
-        size_t64();
-        size_t64();
-    } else {
-        blocks = size_token("$Elements block count");
-        total = size_token("$Elements element count");
-        size_token("minimum element tag");
-        size_token("maximum element tag");
-    }
+    const auto [blocks, total] = section_header("$Elements", "element");
     bound(total, binary_ ? 16 : 4, "the $Elements element count");
     bound(blocks, binary_ ? 20 : 8, "the $Elements block count");
     std::uint64_t seen = 0;
     for (std::uint64_t b = 0; b < blocks; ++b) {
-        long long dim, type;
-        std::uint64_t n;
-        if (binary_) {
-            dim = int32();
-            int32();
-            type = int32();
-            n = size_t64();
-        } else {
-            dim = int_token("entity dimension");
-            int_token("entity tag");
-            type = int_token("element type");
-            n = size_token("block element count");
-        }
+        const auto [dim, type, n] = block_header("element type", "element");
         if (dim < 0 || dim > 3) fail("element block of entity dimension " + std::to_string(dim));
         const int k = msh_element_nodes(static_cast<int>(type));
         if (k == 0) fail("element type " + std::to_string(type) + " is not supported");
