@@ -18,6 +18,7 @@ add_library(control
   updatable_cholesky.cpp
   support_problem.cpp
   atom_responses.cpp
+  support_model.cpp
   active_point_session.cpp
   active_point.cpp
   backend_factory.cpp

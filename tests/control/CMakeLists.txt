@@ -11,6 +11,7 @@ add_executable(test_control
   test_new_regularizer.cpp
   test_elastic_net.cpp
   test_updatable_cholesky.cpp
+  test_support_model.cpp
 )
 target_link_libraries(test_control PRIVATE control test_main)
 catch_discover_tests(test_control PROPERTIES LABELS control)

@@ -212,6 +212,7 @@ TEST_CASE("exchange moves lower the energy exactly as the engine's re-optimisati
 
 TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisation on the grown support", "[cones][budget]") {
     auto backend = control::make_backend("lowrank");
+    int forgotten = 0;  // atoms the small sessions' Gram caches forgot
     for (const auto& c : removal_model_cases(*backend)) {
         INFO(c.label);
         const auto& p = c.problem;
@@ -238,8 +239,9 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
             }
             CHECK(added > 0);
             check_against_engine(*p, *backend, model, r.reoptimized_state);
-            // A Green's function cache smaller than one screening (forgotten mid-way) changes nothing.
-            problems::RemovalModel small(*p, support, 3);
+            // A session whose Gram cache is at its smallest (64 atoms: forgotten mid-way) changes nothing.
+            control::ActivePointSession small_session(p->control_problem(), 1.0);
+            problems::RemovalModel small(*p, support, &small_session);
             while (small.cones() > half) small.remove(small.cheapest());
             for (int k = 0; k < added; ++k) REQUIRE(small.add_cone(problems::SiteScreening{4, peaks}));
             CHECK_FALSE((added < full - half && small.add_cone(problems::SiteScreening{4, peaks})));
@@ -248,8 +250,10 @@ TEST_CASE("adding cones lowers the energy exactly as the engine's re-optimisatio
             INFO("energies " << std::setprecision(17) << small.energy() << " " << model.energy());
             // Block solves round differently (mushroom Dirichlet: 3e-15 apart at energy 2.5e-5).
             CHECK(small.energy() == Approx(model.energy()).epsilon(1e-10).margin(1e-13));
+            forgotten += small_session.responses().forgotten();
         }
     }
+    CHECK(forgotten > 0);
 }
 
 TEST_CASE("the forward start grows the sparsest candidate to the bound and is thinned like the others", "[cones][budget]") {

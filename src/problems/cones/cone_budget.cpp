@@ -48,6 +48,14 @@ public:
     control::ActivePointSession* session_for(const ConeProblem& p) const {
         return so_.session && so_.session->serves(p.control_problem()) ? so_.session.get() : nullptr;
     }
+    // The removal model's session: the search's own (pdap), else one made for the model at
+    // first use and kept for every later greedy run (ssn).
+    control::ActivePointSession* model_session_for(const ConeProblem& p) {
+        if (auto* s = session_for(p)) return s;
+        if (!model_session_ || !model_session_->serves(p.control_problem()))
+            model_session_ = std::make_shared<control::ActivePointSession>(p.control_problem());
+        return model_session_.get();
+    }
 
     BudgetResult run() {
         const auto t0 = Clock::now();
@@ -329,7 +337,8 @@ private:
                 std::vector<int> v;
                 for (const Cone& c : r.reoptimized->cones) v.push_back(c.vertex);
                 if (auto g = model_greedy(*st.problem, backend_, v, r.reoptimized_state, so_.solver, i, keep, target,
-                                          grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false, session_for(*st.problem)))
+                                          grow_limit(), o_.exchange, out_.greedy, cb_.on_greedy, false, session_for(*st.problem),
+                                          model_session_for(*st.problem)))
                     return Outcome{std::move(*g), i, false};
             }
             return Outcome{greedy_removal(*st.problem, backend_, *r.reoptimized, r.reoptimized_state, so_.solver, i, keep,
@@ -364,7 +373,7 @@ private:
             if (o_.exact_removal && RemovalModel::applicable(*st.problem))
                 if (auto g = model_greedy(*st.problem, backend_, support, state, so_.solver, i, keep, target,
                                           grow_limit(), o_.exchange, out_.greedy,
-                                          cb_.on_greedy, true, session_for(*st.problem)))
+                                          cb_.on_greedy, true, session_for(*st.problem), model_session_for(*st.problem)))
                     return Outcome{std::move(*g), i, true};
             GreedyOutcome g = greedy_removal(*st.problem, backend_, re.configuration, state, so_.solver, i, keep, target,
                                              o_.batch_fraction, out_.greedy, cb_.on_greedy, true, session_for(*st.problem));
@@ -574,6 +583,7 @@ private:
     const BudgetCallbacks& cb_;
     control::LinearSolverBackend& backend_;
     ConeSolveOptions so_;  // a copy: the search adds its session
+    std::shared_ptr<control::ActivePointSession> model_session_;
     const BudgetOptions& o_;
     BudgetResult out_;
     std::vector<Stored> store_;
@@ -625,7 +635,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw,
-                                          control::ActivePointSession* session) {
+                                          control::ActivePointSession* session, control::ActivePointSession* model_session) {
     auto t0 = Clock::now();
     auto record = [&](GreedyStep st) {
         st.start_candidate = start_candidate;
@@ -636,7 +646,7 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
         if (on_step) on_step(st);
     };
     try {
-        RemovalModel m(problem, start);
+        RemovalModel m(problem, start, model_session ? model_session : session);
         const int chi = problem.geometry().topology().euler_characteristic();
         const bool needs_a_cone = problem.control_problem().kernel && !has_boundary_sites(problem) && chi != 0;
         auto engine = [&](const std::vector<int>& support, const fem::Vector& mu) {

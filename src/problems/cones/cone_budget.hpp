@@ -186,10 +186,13 @@ std::optional<GreedyOutcome> model_greedy(const ConeProblem& problem, control::L
                                           const std::function<bool(int, double)>& keep, int target, int grow_limit,
                                           const ExchangeOptions& exchange, std::vector<GreedyStep>& steps,
                                           const std::function<void(const GreedyStep&)>& on_step, bool start_raw,
-                                          control::ActivePointSession* session = nullptr);
+                                          control::ActivePointSession* session = nullptr,
+                                          control::ActivePointSession* model_session = nullptr);
 
 // `session` (both functions): re-optimise on supports by the active-point method on its
-// factorisation (reoptimize_on_support) instead of SSN with `backend`.
+// factorisation (reoptimize_on_support) instead of SSN with `backend`. `model_session`: the
+// session the removal model works on (`session` if null; a model-owned one if both are null),
+// so that an SSN search, too, pays A's factorisation and each atom's solves once.
 GreedyOutcome greedy_removal(const ConeProblem& problem, control::LinearSolverBackend& backend,
                              const ConeConfiguration& start, const control::InitialGuess& start_state,
                              const control::SolverOptions& solver, int start_candidate,

@@ -1,0 +1,173 @@
+// control::SupportModel (greedy removal, additions, exchange moves on a fixed support) against
+// an independent dense solve of the equality-constrained least-squares problem on each
+// support: u = Π A⁺(f − E_F μ), J = ½‖u − y_d‖²_W (Π: the W-orthogonal removal of the kernel
+// component), minimised over μ_F subject to zᵀμ = zᵀf. No meshes.
+#include <Eigen/Dense>
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <limits>
+#include <random>
+#include <set>
+
+#include "control/active_point_session.hpp"
+#include "control/support_model.hpp"
+#include "test_problems.hpp"
+
+using namespace madcones::control;
+using namespace madcones::control::testing;
+
+namespace {
+
+struct DenseOptimum {
+    double energy = std::numeric_limits<double>::infinity();
+    Vector mu;  // all controls
+};
+
+// The reference: dense pseudo-inverse of A, the KKT system of the constrained least squares.
+DenseOptimum dense_optimum(const ControlProblem& p, const std::vector<int>& support) {
+    const int n = p.size(), s = static_cast<int>(support.size());
+    const Eigen::MatrixXd A = Eigen::MatrixXd(p.A);
+    const Eigen::MatrixXd Ap = A.completeOrthogonalDecomposition().pseudoInverse();
+    auto project = [&](Vector v) {
+        if (p.kernel) v -= (p.W.dot(p.kernel->cwiseProduct(v)) / p.W.dot(p.kernel->cwiseAbs2())) * *p.kernel;
+        return v;
+    };
+    // With the balance, A⁺ acts on balanced right-hand sides: f − Eμ is balanced at the optimum.
+    Eigen::MatrixXd Q(n, s);
+    for (int a = 0; a < s; ++a) Q.col(a) = project(Ap.col(support[a]));
+    const Vector y = p.target();
+    // u = Π A⁺ f − Q μ + (the kernel component, fixed by Π); residual r = Π(A⁺f) − Qμ − Π y.
+    const Vector r0 = project(Ap * p.f) - project(y);
+    const int k = p.kernel ? 1 : 0;
+    Eigen::MatrixXd K = Eigen::MatrixXd::Zero(s + k, s + k);
+    Vector rhs(s + k);
+    K.topLeftCorner(s, s) = Q.transpose() * p.W.asDiagonal() * Q;
+    rhs.head(s) = Q.transpose() * p.W.cwiseProduct(r0);
+    if (p.kernel) {
+        for (int a = 0; a < s; ++a) K(s, a) = K(a, s) = (*p.kernel)[support[a]];
+        rhs[s] = p.kernel->dot(p.f);
+    }
+    const Vector sol = K.fullPivLu().solve(rhs);
+    DenseOptimum out;
+    out.mu = Vector::Zero(n);
+    for (int a = 0; a < s; ++a) out.mu[support[a]] = sol[a];
+    const Vector r = r0 - Q * sol.head(s);
+    out.energy = 0.5 * r.dot(p.W.cwiseProduct(r));
+    return out;
+}
+
+ControlProblem ring(unsigned seed, int n) {
+    std::mt19937 rng(seed);
+    ControlProblem p = make_problem(ring_laplacian(random_vector(rng, n, 0.5, 2.0)), random_vector(rng, n, 0.5, 1.5),
+                                    random_vector(rng, n, -1.0, 1.0), Vector(), std::make_shared<WeightedMeasureNorm>(0.1, Vector::Ones(n)));
+    p.y_target.resize(0);
+    p.kernel = Vector::Ones(n);
+    return p;
+}
+
+ControlProblem spd(unsigned seed, int n) {
+    const SpdData d = spd_data(seed, n);
+    return make_problem(d.A, d.W, d.f, d.y_d, std::make_shared<WeightedMeasureNorm>(0.1, d.weights));
+}
+
+std::vector<int> every_kth(int n, int k, int first) {
+    std::vector<int> v;
+    for (int i = first; i < n; i += k) v.push_back(i);
+    return v;
+}
+
+}  // namespace
+
+TEST_CASE("support model: energies of removals, additions and moves are the dense optimum's", "[control][support-model]") {
+    for (const bool with_kernel : {true, false}) {
+        INFO((with_kernel ? "ring Laplacian (kernel)" : "Dirichlet Laplacian with a target"));
+        const ControlProblem p = with_kernel ? ring(7, 60) : spd(7, 60);
+        ActivePointSession session(p);
+        const std::vector<int> removable = every_kth(60, 5, 1), fixed = {30};
+        SupportModel m(session, p, removable, fixed);
+        std::vector<int> support = removable;
+        support.push_back(30);
+        const DenseOptimum d0 = dense_optimum(p, support);
+        CHECK(m.energy() == Approx(d0.energy).epsilon(1e-10));
+        CHECK((m.controls() - d0.mu).lpNorm<Eigen::Infinity>() <= 1e-9 * d0.mu.lpNorm<Eigen::Infinity>());
+
+        // The cheapest removal is the cheapest among all single removals, and exact.
+        const int i = m.cheapest();
+        REQUIRE(i >= 0);
+        double best = std::numeric_limits<double>::infinity();
+        for (int a = 0; a < m.removable_count(); ++a) {
+            std::vector<int> less = support;
+            less.erase(std::find(less.begin(), less.end(), m.removable_atoms()[a]));
+            const double e = dense_optimum(p, less).energy;
+            CHECK(m.energy_after(a) == Approx(e).epsilon(1e-9));
+            best = std::min(best, e);
+        }
+        CHECK(m.energy_after(i) == Approx(best).epsilon(1e-9));
+        const int removed = m.removable_atoms()[i];
+        m.remove(i);
+        support.erase(std::find(support.begin(), support.end(), removed));
+        CHECK(m.energy() == Approx(dense_optimum(p, support).energy).epsilon(1e-9));
+
+        // An addition lowers J to the dense optimum of the grown support; moves keep the count.
+        const double before = m.energy();
+        REQUIRE(m.add_atom());
+        std::vector<int> grown = m.removable_atoms();
+        grown.push_back(30);
+        CHECK(grown.size() == support.size() + 1);
+        CHECK(m.energy() < before);
+        CHECK(m.energy() == Approx(dense_optimum(p, grown).energy).epsilon(1e-9));
+        const int count = m.removable_count();
+        const double e_before_moves = m.energy();
+        const int moved = m.exchange_pass();
+        CHECK(m.removable_count() == count);
+        std::vector<int> moved_support = m.removable_atoms();
+        CHECK(std::set<int>(moved_support.begin(), moved_support.end()).size() == moved_support.size());
+        moved_support.push_back(30);
+        if (moved > 0) CHECK(m.energy() < e_before_moves);
+        CHECK(m.energy() == Approx(dense_optimum(p, moved_support).energy).epsilon(1e-9));
+        // The fixed atom stays.
+        CHECK(std::find(moved_support.begin(), moved_support.end(), 30) != moved_support.end());
+        CHECK(m.controls()[30] != 0.0);
+    }
+}
+
+TEST_CASE("support model: removals never make another atom inadmissible", "[control][support-model]") {
+    const ControlProblem p = ring(11, 50);
+    ActivePointSession session(p);
+    const std::vector<int> removable = every_kth(50, 3, 0);
+    SupportModel free_model(session, p, removable, {});
+    // A cap at the current largest |value|: removals that push a value beyond it are refused.
+    double cap = 0;
+    for (int a : removable) cap = std::max(cap, std::abs(free_model.controls()[a]));
+    cap *= 1.1;  // several removals pass, at least one is refused
+    SupportModel capped(session, p, removable, {}, {}, [cap](double v, double before) { return std::abs(v) <= cap || std::abs(before) > cap; });
+    int refused = 0;
+    // The cheapest removal the cap allows crosses it nowhere; the model without the cap would
+    // have taken a cheaper one only where that one crosses it.
+    auto crosses = [&](const SupportModel& m, int index) {
+        const Vector after = m.controls_after(index);
+        for (int a : m.removable_atoms())
+            if (a != m.removable_atoms()[index] && std::abs(after[a]) > cap) return true;
+        return false;
+    };
+    while (capped.removable_count() > 2) {
+        const int i = capped.cheapest(), j = free_model.cheapest();
+        REQUIRE(j >= 0);
+        if (i < 0 || free_model.removable_atoms()[j] != capped.removable_atoms()[i]) {
+            ++refused;
+            CHECK(crosses(free_model, j));
+        }
+        if (i < 0) break;
+        CHECK_FALSE(crosses(capped, i));
+        capped.remove(i);
+        free_model = SupportModel(session, p, capped.removable_atoms(), {});
+    }
+    CHECK(refused > 0);
+}
+
+TEST_CASE("support model: a session made for another problem is refused", "[control][support-model]") {
+    const ControlProblem p = ring(3, 30), q = ring(4, 30);
+    ActivePointSession session(p);
+    CHECK_THROWS_AS(SupportModel(session, q, {1, 2}, {}), std::invalid_argument);
+    CHECK_THROWS_AS(SupportModel(session, p, {1, 1}, {}), std::invalid_argument);
+}
