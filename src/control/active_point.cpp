@@ -125,7 +125,10 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             sp.beta = beta;
         }
         sp.keys = support;
-        const SupportSolution sol = solve_support_problem(sp, x_support, nu, options.max_inner_iterations, &factor);
+        // A warm start far from the support's optimum (a reweighted round from 724 raw cones on
+        // boot.obj, of which about 20 stay) drops atoms about one per active-set step.
+        const int inner_cap = std::max(options.max_inner_iterations, 4 * s);
+        const SupportSolution sol = solve_support_problem(sp, x_support, nu, inner_cap, &factor);
         if (!sol.converged) throw std::runtime_error("active-point solver: the problem on " + std::to_string(s) + " atoms failed: " + sol.failure);
         nu = sol.nu;
         // 5. Drop the zeros.

@@ -29,7 +29,7 @@ struct ActivePointOptions {
     // (round-off of an ill-conditioned mesh), the solve still counts as converged if the
     // relative gap and the prox residual are within this.
     double accept_gap = 1e-9;
-    int max_inner_iterations = 500;   // active-set iterations of one support problem
+    int max_inner_iterations = 500;   // active-set iterations of one support problem (at least 4 per atom)
     // Atoms inserted per iteration: at most max(min_insertions, |S|) of the violation's local
     // maxima, so the support at most doubles. 1 was measured best: 16 inserted a dozen
     // short-lived atoms into supports that end with 0–3 (torus levels: 12/14/40/40 right-hand

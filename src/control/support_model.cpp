@@ -93,6 +93,7 @@ void SupportModel::refit() {
         if (K.row(0).isZero()) throw std::runtime_error("SupportModel: no atom of the support can carry the kernel balance");
     }
     inv_ = K.partialPivLu().inverse();
+    downdated_ = false;
     x_ = inv_ * rhs;
     if (!x_.allFinite()) throw std::runtime_error("SupportModel: the support's KKT matrix is singular");
     energy_ = energy_of(x_);
@@ -149,6 +150,7 @@ void SupportModel::remove(int index) {
     if (!(inv_(k, k) > 0)) throw std::runtime_error("SupportModel: the balance needs this atom");
     energy_ += x_[k] * x_[k] / (2 * inv_(k, k));  // exact; the state would cost a solve per removal
     downdate(inv_, x_, k);
+    downdated_ = true;
     alive_[s] = 0;
     removable_slot_.erase(removable_slot_.begin() + index);
     // Each downdate touches the whole stored inverse, dead rows included: shrink it once a fifth
@@ -168,7 +170,9 @@ int SupportModel::exchange_pass(const AtomScreening& screening) {
 }
 
 bool SupportModel::add_atom(const AtomScreening& screening) {
-    refit();
+    // Refit only after downdates: a bordering keeps the inverse accurate, and a refit per
+    // addition (O(|F|³)) was 19 of boot's 29 s when a forward start grew 206 cones to 724.
+    if (downdated_) refit();
     const Addition a = best_addition(inv_, x_, -1, screening);
     const int slot = apply_addition(inv_, x_, a, energy_ * (1 - 1e-10));
     if (slot < 0) return false;
@@ -190,6 +194,7 @@ bool SupportModel::exchange(int index, const AtomScreening& screening) {
     if (slot < 0) return false;
     alive_[s] = 0;
     removable_slot_[index] = slot;
+    downdated_ = true;
     return true;
 }
 

@@ -99,6 +99,7 @@ private:
     int offset_ = 0;                   // 1 with the kernel balance
     Eigen::MatrixXd inv_;              // P = K⁻¹ over (ν, slots)
     Vector x_;                         // (ν, values)
+    bool downdated_ = false;           // P has seen downdates since its last refit
     double energy_ = 0;
 };
 

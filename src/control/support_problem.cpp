@@ -14,8 +14,14 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-// The feasible interval of a free atom with sign s: [0, hi] or [lo, 0].
-std::pair<double, double> orthant(double lo, double hi, int s) { return s > 0 ? std::pair{0.0, hi} : std::pair{lo, 0.0}; }
+// The feasible interval of a free atom with sign s: [0, hi] or [lo, 0] — the orthant where its
+// term c|x| is linear. Without a price (c = 0: free sites, a re-optimisation on a fixed support)
+// there is no kink at 0 and the whole [lo, hi]: blocking there made every sign change of a raw
+// support's atoms an active-set step of its own (rocker_arm, 253 atoms: 0.87 s, most of it QR).
+std::pair<double, double> orthant(double lo, double hi, int s, double c) {
+    if (c == 0.0) return {lo, hi};
+    return s > 0 ? std::pair{0.0, hi} : std::pair{lo, 0.0};
+}
 
 }  // namespace
 
@@ -192,7 +198,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
         double alpha = 1.0;
         int blocking = -1;
         for (int i : free) {
-            const auto [lo, hi] = orthant(P.lower[i], P.upper[i], sign[i]);
+            const auto [lo, hi] = orthant(P.lower[i], P.upper[i], sign[i], P.cost[i]);
             const double d = xhat[i] - x[i];
             if (xhat[i] < lo && d < 0) {
                 const double a = (lo - x[i]) / d;
@@ -204,7 +210,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
         }
         if (blocking >= 0) {
             x += std::max(alpha, 0.0) * (xhat - x);
-            const auto [lo, hi] = orthant(P.lower[blocking], P.upper[blocking], sign[blocking]);
+            const auto [lo, hi] = orthant(P.lower[blocking], P.upper[blocking], sign[blocking], P.cost[blocking]);
             x[blocking] = xhat[blocking] < lo ? lo : hi;
             sign[blocking] = 0;
             continue;

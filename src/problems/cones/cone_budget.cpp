@@ -123,10 +123,14 @@ private:
             ConeSolveOptions w = so_;
             w.solver.gammas = o_.warm_gammas;
             w.initial = control::InitialGuess{prev.solve.u, scaled_phi(from, *s.problem, s.factor, lambda), prev.solve.mu};
-            s.result = solve_cones(*s.problem, backend_, w);
-            solves += s.result.solve.linear_solves;
-            add_factorizations(c, s.result.solve);
-            done = s.result.solve.converged;
+            try {  // a warm solve that fails is solved cold, like one that does not converge
+                s.result = solve_cones(*s.problem, backend_, w);
+                solves += s.result.solve.linear_solves;
+                add_factorizations(c, s.result.solve);
+                done = s.result.solve.converged;
+            } catch (const std::runtime_error&) {
+                done = false;
+            }
             c.warm = done;
         }
         if (!done) {
@@ -201,7 +205,7 @@ private:
             return false;
         };
         for (int k = 1; k < o_.max_path; ++k) {
-            if (down && (rms ? crossed() || seen_rich() : crossed() && seen_rich())) break;
+            if (down && (rms ? crossed() && (seen_rich() || !model_fits(out_.path.back().raw_cones)) : crossed() && seen_rich())) break;
             if (!down && crossed()) break;
             // Upwards, closed surfaces reach a regime where λ no longer removes cones (the
             // measure norm is fixed by Gauss–Bonnet for same-sign cones): stop after a few.
@@ -312,14 +316,20 @@ private:
 
     // How far a greedy start may be grown (model_greedy): no further than the largest raw
     // support seen (an unreachable bound must not grow the model to every vertex), max_cones
-    // not beyond N, and max_rms_u not at all if no candidate meets the bound (nor would growth).
+    // not beyond N, and max_rms_u not at all if no candidate meets the bound (nor would growth)
+    // and not beyond twice the fewest final cones of a candidate that meets it — a start grown
+    // past that is no sparse start any more (boot: 206 cones grown to 724 without meeting the
+    // bound, a third of the run, where 22 final cones of a candidate met it; cow at 0.3: 19
+    // grown to 45 meet it, where a candidate's 24 did).
     int grow_limit() const {
         const bool rms = o_.kind == BudgetOptions::Kind::max_rms_u;
-        int limit = 0;
-        bool any_meets = false;
+        int limit = 0, fewest_meeting = std::numeric_limits<int>::max();
         for (const auto& c : out_.path)
-            if (c.converged) limit = std::max(limit, c.raw_cones), any_meets |= c.meets;
-        if (rms) return any_meets ? limit : 0;
+            if (c.converged) {
+                limit = std::max(limit, c.raw_cones);
+                if (c.meets) fewest_meeting = std::min(fewest_meeting, c.final_cones);
+            }
+        if (rms) return fewest_meeting == std::numeric_limits<int>::max() ? 0 : std::min(limit, 2 * fewest_meeting);
         return std::min(limit, o_.max_cones);
     }
 
