@@ -5,8 +5,10 @@
 
 namespace madcones::control {
 
-AtomResponses::AtomResponses(const ControlProblem& p, const StateOperator& op, double memory_cap_bytes)
+AtomResponses::AtomResponses(const ControlProblem& p, const StateOperator& op, double memory_cap_bytes,
+                             double column_memory_bytes)
     : p_(p), op_(op), y_(p.target()), slot_(p.size(), -1) {
+    max_columns_ = static_cast<size_t>(std::max(0.0, column_memory_bytes) / (sizeof(double) * std::max(1, p.size())));
     // f − μ = (f − βq) − Σ μ_i (e_i − z_i q) with zᵀq = 1 makes every piece balanced.
     if (op.has_kernel()) {
         const Vector& z = op.kernel();
@@ -34,11 +36,38 @@ Vector AtomResponses::adjoint_gradient(const Vector& u) const {
     return balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(u - y_)));
 }
 
-Vector AtomResponses::data_gradient() const {
+const Vector& AtomResponses::data_gradient() const {
+    if (b_.size()) return b_;
     Vector rhs = p_.f;
     if (op_.has_kernel()) rhs -= op_.kernel().dot(p_.f) * q_;
     const Vector r0 = project(op_.solve(rhs) - y_);
-    return balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(r0)));
+    b_ = balanced_dual(op_.solve_transposed(p_.W.cwiseProduct(r0)));
+    return b_;
+}
+
+Vector AtomResponses::adjoint_of(const std::vector<int>& atoms, const Vector& x) const {
+    auto missing = [&] {
+        std::vector<int> m;
+        for (size_t a = 0; a < atoms.size(); ++a)
+            if (x[static_cast<Eigen::Index>(a)] != 0.0 && !column_of_.count(atoms[a])) m.push_back(atoms[a]);
+        return m;
+    };
+    // A missing column costs two solves, like the direct way: solve one (or two, as a block)
+    // and keep it, so the support's columns come back after the cap pushed them out.
+    if (const auto m = missing(); !m.empty() && m.size() <= 2) responses_of(m);
+    if (!missing().empty()) {  // many missing, or the cap is smaller than the support
+        Vector mu = Vector::Zero(p_.size());
+        for (size_t a = 0; a < atoms.size(); ++a) mu[atoms[a]] += x[static_cast<Eigen::Index>(a)];
+        return adjoint_gradient(state(mu));
+    }
+    Vector phi = data_gradient();
+    for (size_t a = 0; a < atoms.size(); ++a) {
+        if (x[static_cast<Eigen::Index>(a)] == 0.0) continue;
+        const auto it = column_of_.at(atoms[a]);
+        phi -= x[static_cast<Eigen::Index>(a)] * it->second;
+        columns_.splice(columns_.end(), columns_, it);  // most recently used
+    }
+    return phi;
 }
 
 void AtomResponses::require(const std::vector<int>& atoms) {
@@ -61,17 +90,32 @@ void AtomResponses::require(const std::vector<int>& atoms) {
         solve_new(std::vector<int>(fresh.begin() + start, fresh.begin() + std::min(fresh.size(), start + block)));
 }
 
-void AtomResponses::solve_new(const std::vector<int>& fresh) {
-    const int n = p_.size(), k = static_cast<int>(fresh.size());
+Eigen::MatrixXd AtomResponses::responses_of(const std::vector<int>& atoms) const {
+    const int n = p_.size(), k = static_cast<int>(atoms.size());
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, k);
     for (int c = 0; c < k; ++c) {
-        E(fresh[c], c) = 1.0;
-        if (op_.has_kernel()) E.col(c) -= op_.kernel()[fresh[c]] * q_;
+        E(atoms[c], c) = 1.0;
+        if (op_.has_kernel()) E.col(c) -= op_.kernel()[atoms[c]] * q_;
     }
     Eigen::MatrixXd X = op_.solve_block(std::move(E));
     for (int c = 0; c < k; ++c) X.col(c) = p_.W.cwiseProduct(project(X.col(c)));
     Eigen::MatrixXd R = op_.solve_transposed_block(std::move(X));
     for (int c = 0; c < k; ++c) R.col(c) = balanced_dual(R.col(c));
+    for (int c = 0; c < k && max_columns_ > 0; ++c) {
+        if (column_of_.count(atoms[c])) continue;  // solved again after the Gram cap forgot it
+        if (columns_.size() >= max_columns_) {
+            column_of_.erase(columns_.front().first);
+            columns_.pop_front();
+        }
+        columns_.emplace_back(atoms[c], R.col(c));
+        column_of_[atoms[c]] = std::prev(columns_.end());
+    }
+    return R;
+}
+
+void AtomResponses::solve_new(const std::vector<int>& fresh) {
+    const int k = static_cast<int>(fresh.size());
+    const Eigen::MatrixXd R = responses_of(fresh);
     // Slots for the block, then its rows against every atom met (itself included).
     const int first = met();
     for (int c = 0; c < k; ++c) {

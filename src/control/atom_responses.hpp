@@ -13,7 +13,16 @@
 // New atoms are solved as blocks of right-hand sides. When the matrix would outgrow its
 // memory cap, atoms outside the current support are forgotten (and solved again if they come
 // back).
+//
+// The second solve of a new atom gives more than its Gram row: the whole column
+// R_a = H(·, a) over every control, so that the adjoint of controls x on atoms S is
+// φ = b − Σ_a x_a R_a without a solve. Those columns are kept while they fit a second, smaller
+// memory cap (oldest forgotten first): on small and mid-sized meshes the greedy moves of the
+// cone budgets (support_model.hpp) then need no solve for their gains; on large meshes few fit
+// and adjoint_of() solves.
 #include <cassert>
+#include <list>
+#include <unordered_map>
 #include <vector>
 
 #include "control/control_problem.hpp"
@@ -23,14 +32,20 @@ namespace madcones::control {
 
 class AtomResponses {
 public:
-    AtomResponses(const ControlProblem& problem, const StateOperator& op, double memory_cap_bytes = 2e9);
+    AtomResponses(const ControlProblem& problem, const StateOperator& op, double memory_cap_bytes = 2e9,
+                  double column_memory_bytes = 2.5e8);
 
     // u for the controls μ (which must balance the kernel: zᵀμ = zᵀf).
     Vector state(const Vector& mu) const;
     // −∇ of ½‖u − y_d‖²_W with respect to the controls, balanced (qᵀφ = 0).
     Vector adjoint_gradient(const Vector& u) const;
-    // The gradient at μ = 0 of the balanced data: the support problem's linear term b.
-    Vector data_gradient() const;
+    // The gradient at μ = 0 of the balanced data: the support problem's linear term b
+    // (two solves the first time, then kept).
+    const Vector& data_gradient() const;
+    // adjoint_gradient(state(μ)) for μ = Σ x_a e_{atoms[a]} (balanced): from the kept columns
+    // when every atom with x_a ≠ 0 has one, else by a state and an adjoint solve.
+    Vector adjoint_of(const std::vector<int>& atoms, const Vector& x) const;
+    int kept_columns() const { return static_cast<int>(columns_.size()); }
 
     // Make H available among `atoms` (every one becomes met; the new ones by block solves).
     void require(const std::vector<int>& atoms);
@@ -49,6 +64,8 @@ private:
     Vector balanced_dual(Vector phi) const;
     void forget_all_but(const std::vector<int>& keep);
     void solve_new(const std::vector<int>& fresh);
+    // The columns R_a of `atoms` (two block solves), kept within the column cap.
+    Eigen::MatrixXd responses_of(const std::vector<int>& atoms) const;
 
     const ControlProblem& p_;
     const StateOperator& op_;
@@ -59,6 +76,12 @@ private:
     std::vector<int> atom_of_slot_;  // slot → atom
     Eigen::MatrixXd G_;              // leading met()×met() block used; grows by doubling
     int forgotten_ = 0;
+    mutable Vector b_;               // data_gradient(), once computed
+    // R_a by atom, least recently used first (the support's columns are used by every
+    // adjoint_of; screened atoms' columns, many more, are used once or twice).
+    mutable std::list<std::pair<int, Vector>> columns_;
+    mutable std::unordered_map<int, std::list<std::pair<int, Vector>>::iterator> column_of_;
+    size_t max_columns_ = 0;
 };
 
 }  // namespace madcones::control

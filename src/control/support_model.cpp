@@ -204,8 +204,11 @@ SupportModel::Addition SupportModel::best_addition(const Eigen::MatrixXd& inv, c
     AtomResponses& h = session_->responses();
     const StateOperator& op = session_->state_operator();
     const double nu = offset_ ? x[0] : 0.0;
-    // The gain of every control at once: φ of the current optimum (one state, one adjoint solve).
-    Vector gain = h.adjoint_gradient(h.state(controls(x)));
+    // The gain of every control at once: φ of the current optimum (from the session's kept
+    // response columns, or one state and one adjoint solve).
+    Vector values(static_cast<Eigen::Index>(atom_.size()));
+    for (size_t s = 0; s < atom_.size(); ++s) values[static_cast<Eigen::Index>(s)] = x[row(static_cast<int>(s))];
+    Vector gain = h.adjoint_of(atom_, values);
     if (offset_) gain -= nu * op.kernel();
     const int n = p.size();
     std::vector<char> taken(n, 0);

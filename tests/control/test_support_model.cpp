@@ -10,6 +10,8 @@
 #include <set>
 
 #include "control/active_point_session.hpp"
+#include "control/atom_responses.hpp"
+#include "control/state_operator.hpp"
 #include "control/support_model.hpp"
 #include "test_problems.hpp"
 
@@ -170,4 +172,35 @@ TEST_CASE("support model: a session made for another problem is refused", "[cont
     ActivePointSession session(p);
     CHECK_THROWS_AS(SupportModel(session, q, {1, 2}, {}), std::invalid_argument);
     CHECK_THROWS_AS(SupportModel(session, p, {1, 1}, {}), std::invalid_argument);
+}
+
+TEST_CASE("atom responses: the adjoint from kept columns is the adjoint of the state", "[control][support-model]") {
+    for (const bool with_kernel : {true, false}) {
+        INFO((with_kernel ? "ring Laplacian (kernel)" : "Dirichlet Laplacian with a target"));
+        const ControlProblem p = with_kernel ? ring(5, 40) : spd(5, 40);
+        const StateOperator op(p.A, p.kernel);
+        // Columns for 6 atoms only: the support of 8 exceeds it, so both ways are taken.
+        AtomResponses kept(p, op, 2e9, 6 * 40 * sizeof(double)), none(p, op, 2e9, 0.0);
+        const std::vector<int> atoms = {2, 7, 11, 19, 23, 30, 33, 38};
+        Vector x(8);
+        x << 0.3, -0.2, 0.5, 0.1, -0.4, 0.2, 0.6, 0.0;
+        if (with_kernel) x[7] = p.kernel->dot(p.f) - x.head(7).sum();  // balanced: zᵀμ = zᵀf (z = 1)
+        Vector mu = Vector::Zero(40);
+        for (int a = 0; a < 8; ++a) mu[atoms[a]] = x[a];
+        const Vector direct = none.adjoint_gradient(none.state(mu));
+        const std::vector<int> first(atoms.begin(), atoms.begin() + 6);
+        kept.require(first);  // six columns kept
+        CHECK(kept.kept_columns() == 6);
+        Vector x6 = x;
+        x6.tail(2).setZero();
+        if (with_kernel) x6[5] += x[6] + x[7];  // still balanced, on the first six atoms only
+        Vector mu6 = Vector::Zero(40);
+        for (int a = 0; a < 6; ++a) mu6[atoms[a]] = x6[a];
+        const Vector from_columns = kept.adjoint_of(atoms, x6);
+        CHECK((from_columns - none.adjoint_gradient(none.state(mu6))).lpNorm<Eigen::Infinity>() <= 1e-12 * direct.lpNorm<Eigen::Infinity>());
+        // Two missing columns are solved and kept (the oldest pushed out), more fall back.
+        CHECK((kept.adjoint_of(atoms, x) - direct).lpNorm<Eigen::Infinity>() <= 1e-12 * direct.lpNorm<Eigen::Infinity>());
+        CHECK(kept.kept_columns() == 6);
+        CHECK((none.adjoint_of(atoms, x) - direct).lpNorm<Eigen::Infinity>() == 0.0);
+    }
 }
