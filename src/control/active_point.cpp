@@ -102,7 +102,27 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     Vector mu = Vector::Zero(n);
     UpdatableCholesky factor;  // of the free atoms' Gram block, kept across support problems
     std::vector<int> previous_kept;
-    for (int outer = 0; outer <= options.max_iterations; ++outer) {
+    const double support_cap = options.max_support_fraction * n;
+    auto too_dense = [&](size_t atoms) {
+        return options.max_support_fraction > 0 && static_cast<int>(atoms) > options.min_atoms_to_stop &&
+               static_cast<double>(atoms) > support_cap;
+    };
+    auto dense_note = [&](size_t atoms, const std::string& what) {
+        return what + " " + std::to_string(atoms) + " of " + std::to_string(n) + " controls (more than " +
+               std::to_string(static_cast<int>(100 * options.max_support_fraction)) + " %): not a sparse optimum";
+    };
+    // A warm start that is already dense (a reweighted round from a deep candidate's 960 atoms
+    // on torus.obj's 2 304 vertices) is handed back before its support problem, which alone
+    // took 3 s there: the iterate is the start.
+    const bool start_too_dense = too_dense(support.size());
+    if (start_too_dense) {
+        result.u = initial.u;
+        result.phi = initial.phi;
+        result.mu = initial.mu;
+        result.stopped_early = true;
+        result.note = dense_note(support.size(), "the warm start holds");
+    }
+    for (int outer = 0; !start_too_dense && outer <= options.max_iterations; ++outer) {
         // 4. The support problem, exactly.
         const int s = static_cast<int>(support.size());
         SupportProblem sp;
@@ -199,14 +219,11 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             }
         }
         rec.changes = inserted + dropped;
-        const double support_cap = options.max_support_fraction * n;
-        if (!done && options.max_support_fraction > 0 && support.size() > 1000 && static_cast<double>(support.size()) > support_cap) {
+        if (!done && too_dense(support.size())) {
             if (options.monitor) options.monitor(rec);
             result.history.push_back(rec);
             result.stopped_early = true;
-            result.note = "the support grew to " + std::to_string(support.size()) + " of " + std::to_string(n) +
-                          " controls (more than " + std::to_string(static_cast<int>(100 * options.max_support_fraction)) +
-                          " %): not a sparse optimum";
+            result.note = dense_note(support.size(), "the support grew to");
             break;
         }
         if (options.monitor) options.monitor(rec);

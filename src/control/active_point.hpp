@@ -39,10 +39,14 @@ struct ActivePointOptions {
     // outside the support are forgotten and solved again if they return.
     double gram_memory_bytes = 2e9;
     // Stop (stopped_early, a note) once the support holds more than this fraction of the
-    // controls (and more than 1000 atoms): the optimum is then not sparse — cheese.off, genus
-    // 133, wants negative cones on 70 % of its vertices — and the dense support problem costs
-    // more than a Newton method over all controls (solve_cones hands over to SSN). 0: never.
+    // controls (and more than min_atoms_to_stop atoms): the optimum is then not sparse —
+    // cheese.off, genus 133, wants negative cones on 70 % of its vertices — and the dense
+    // support problem costs more than a Newton method over all controls (solve_cones hands
+    // over to SSN). 0: never. The floor was 1 000 until a --cones search's deep candidate on
+    // torus.obj (960 atoms on 2 304 vertices) took 3.1 s, mostly pivoted QR of a singular
+    // Gram block in every active-set step.
     double max_support_fraction = 0.25;
+    int min_atoms_to_stop = 200;
     std::function<void(const IterationRecord&)> monitor;
 };
 

@@ -117,7 +117,14 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                 if (sign[i] == 0 || in_factor[i]) continue;
                 Vector column(factor.size());
                 for (int a = 0; a < factor.size(); ++a) column[a] = P.H(free[a], i);
-                factor_ok = factor.append(key(i), column, P.H(i, i));
+                // An atom whose response is, to 8 digits, a combination of the free ones' (a
+                // regular grid's symmetric raw optimum: torus.obj, 576 atoms) gets a pivot of
+                // at least 1e-12 H_ii (a tiny ridge) instead of a pivoted QR of the whole block in every
+                // step (126 QRs of ~500 atoms, 2.5 s, for one support problem there). The
+                // step to the minimiser then runs along the flat direction until an atom
+                // blocks, as the exact basic solution would; the certificate is computed from
+                // the state, so the ridge cannot fake optimality.
+                factor_ok = factor.append(key(i), column, P.H(i, i), 1e-12);
                 if (factor_ok) free.push_back(i);
             }
         }
