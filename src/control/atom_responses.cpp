@@ -9,13 +9,11 @@ AtomResponses::AtomResponses(const ControlProblem& p, const StateOperator& op, d
                              double column_memory_bytes)
     : p_(p), op_(op), y_(p.target()), slot_(p.size(), -1) {
     max_columns_ = static_cast<size_t>(std::max(0.0, column_memory_bytes) / (sizeof(double) * std::max(1, p.size())));
-    // f − μ = (f − βq) − Σ μ_i (e_i − z_i q) with zᵀq = 1 makes every piece balanced. q along
-    // z itself, not at one index: with q = e_g/z_g the atom at g had no response at all (ê_g = 0),
-    // so a support holding it (torus.obj: the grid's first vertex is a raw cone) had a singular
-    // Gram block, and the support problem fell back to a pivoted QR in every step.
+    // f − μ = (f − βq) − Σ μ_i (e_i − z_i q) with zᵀq = 1 makes every piece balanced.
     if (op.has_kernel()) {
         const Vector& z = op.kernel();
-        q_ = z / z.squaredNorm();
+        q_ = Vector::Zero(p.size());
+        q_[op.ground()] = 1.0 / z[op.ground()];
         Wz_ = p.W.cwiseProduct(z);
         zWz_ = Wz_.dot(z);
     }

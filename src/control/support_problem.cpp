@@ -110,33 +110,39 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
         factor_ok = true;
         std::vector<int> free;
         for (int k = 0; k < factor.size(); ++k) free.push_back(position_in_factor(k));
+        // An atom with no response at all (H_ii = 0: the kernel balance's own atom, the unit
+        // control at A's ground index, which the balance alone carries) cannot enter the
+        // factor; free, it fixes ν by its own condition b_i − νz_i = c_i s_i and takes up the
+        // balance (below). Through the pivoted QR instead it made every support holding it a
+        // dense solve per step (torus.obj, whose first vertex is a raw cone: 126 QRs of ~500
+        // atoms in one support problem).
+        int lone = -1;
         {
             std::vector<char> in_factor(s, 0);
             for (int i : free) in_factor[i] = 1;
             for (int i = 0; i < s && factor_ok; ++i) {
                 if (sign[i] == 0 || in_factor[i]) continue;
+                if (balance && lone < 0 && P.H(i, i) == 0.0 && (*P.z)[i] != 0.0 && P.H.col(i).isZero(0.0)) {
+                    lone = i;
+                    continue;
+                }
                 Vector column(factor.size());
                 for (int a = 0; a < factor.size(); ++a) column[a] = P.H(free[a], i);
-                // An atom whose response is, to 8 digits, a combination of the free ones' (a
-                // regular grid's symmetric raw optimum: torus.obj, 576 atoms) gets a pivot of
-                // at least 1e-12 H_ii (a tiny ridge) instead of a pivoted QR of the whole block in every
-                // step (126 QRs of ~500 atoms, 2.5 s, for one support problem there). The
-                // step to the minimiser then runs along the flat direction until an atom
-                // blocks, as the exact basic solution would; the certificate is computed from
-                // the state, so the ridge cannot fake optimality.
-                factor_ok = factor.append(key(i), column, P.H(i, i), 1e-12);
+                factor_ok = factor.append(key(i), column, P.H(i, i));
                 if (factor_ok) free.push_back(i);
             }
         }
         if (!factor_ok) {  // singular in effect: the dense path below, on every free atom
             free.clear();
+            lone = -1;
             for (int i = 0; i < s; ++i)
                 if (sign[i] != 0) free.push_back(i);
         }
-        const int f = static_cast<int>(free.size());
+        int f = static_cast<int>(free.size());
         // The minimiser x̂ on the working set (fixed atoms at their values).
         Vector xhat = x;
         for (int i : free) xhat[i] = 0.0;
+        if (lone >= 0) xhat[lone] = 0.0;
         if (column_updates >= s) {
             fixed_value = xhat;
             H_fixed = P.H * xhat;
@@ -150,7 +156,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                 }
         }
         double nu = out.nu;
-        if (f > 0) {
+        if (f > 0 || lone >= 0) {
             // H_FF x_F = r − ν z_F with z_Fᵀx_F = β': the factor of the Gram block (positive
             // definite for distinct atoms) and the Schur complement of the balance; pivoted QR
             // of the bordered matrix if the block is singular (an atom repeated in effect).
@@ -169,7 +175,14 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
             }
             Vector xf;
             bool solved = factor_ok;
-            if (solved) {
+            if (solved && lone >= 0) {
+                const double zl = (*P.z)[lone];
+                nu = (P.b[lone] - P.cost[lone] * sign[lone] - H_fixed[lone]) / zl;
+                xf = f > 0 ? factor.solve(r - nu * zf) : Vector();
+                xhat[lone] = (target - (f > 0 ? zf.dot(xf) : 0.0)) / zl;
+                solved = xf.allFinite() && std::isfinite(xhat[lone]);
+                factor_ok = solved;
+            } else if (solved) {
                 xf = factor.solve(r);
                 if (balance) {
                     const Vector w = factor.solve(zf);
@@ -182,6 +195,15 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                 }
                 solved = solved && xf.allFinite();
                 factor_ok = solved;
+            }
+            if (!solved && lone >= 0) {  // the lone atom joins the dense path
+                free.push_back(lone);
+                lone = -1;
+                f = static_cast<int>(free.size());
+                r.conservativeResize(f);
+                zf.conservativeResize(f);
+                r[f - 1] = P.b[free[f - 1]] - P.cost[free[f - 1]] * sign[free[f - 1]] - H_fixed[free[f - 1]];
+                zf[f - 1] = (*P.z)[free[f - 1]];
             }
             if (!solved) {
                 const int dim = f + (balance ? 1 : 0);
@@ -201,6 +223,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
             }
             for (int a = 0; a < f; ++a) xhat[free[a]] = xf[a];
         }
+        if (lone >= 0) free.push_back(lone);  // free like the others from here on
         // Step towards x̂ until a free atom reaches 0 or a bound; that atom becomes fixed.
         double alpha = 1.0;
         int blocking = -1;

@@ -5,13 +5,12 @@
 
 namespace madcones::control {
 
-bool UpdatableCholesky::append(int index, const Vector& column, double diagonal, double ridge) {
+bool UpdatableCholesky::append(int index, const Vector& column, double diagonal) {
     const int f = size();
     // [L 0; lᵀ d] [Lᵀ l; 0 d] = [H_FF c; cᵀ h]: L l = c, d² = h − lᵀl.
     Vector l = column;
     if (f > 0) L_.topLeftCorner(f, f).triangularView<Eigen::Lower>().solveInPlace(l);
-    double d2 = diagonal - l.squaredNorm();
-    if (ridge > 0 && std::isfinite(d2)) d2 = std::max(d2, ridge * std::abs(diagonal));
+    const double d2 = diagonal - l.squaredNorm();
     // Relative to h: below this the new atom's response lies in the span of the others to
     // about 8 digits, and the factor would amplify round-off beyond what the certificate allows.
     if (!(d2 > 1e-16 * std::abs(diagonal)) || !l.allFinite()) return false;

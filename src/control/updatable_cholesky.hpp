@@ -16,10 +16,8 @@ class UpdatableCholesky {
 public:
     // Index i of H joins F (at the end). `column` is H(F, i) in the current order of F,
     // `diagonal` is H(i, i). False (and F unchanged) if H_FF would be numerically singular:
-    // the new index is, to round-off, a combination of the others — unless `ridge` > 0: then
-    // the new pivot is at least ridge·H(i, i), i.e. the factor is of H_FF plus the smallest
-    // diagonal term on i that makes it so (false only for non-finite input).
-    bool append(int index, const Vector& column, double diagonal, double ridge = 0);
+    // the new index is, to round-off, a combination of the others.
+    bool append(int index, const Vector& column, double diagonal);
     // The index at `position` of F leaves it.
     void remove_at(int position);
     void clear() { order_.clear(); }

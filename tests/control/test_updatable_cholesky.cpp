@@ -87,7 +87,7 @@ TEST_CASE("atom responses: the Gram matrix equals the dense Green's matrix, also
         for (int i = 0; i < n; ++i) {
             Vector e = Vector::Zero(n);
             e[i] = 1;
-            if (closed) e -= Vector::Constant(n, 1.0 / n);  // balanced as the engine does: ê_i = e_i − z_i q, q = z/‖z‖²
+            if (closed) e[op.ground()] -= 1.0;  // balanced as the engine does: ê_i = e_i − z_i q, q at the ground
             Vector g = closed ? Vector(Ad.completeOrthogonalDecomposition().pseudoInverse() * e) : Vector(Ad.llt().solve(e));
             if (closed) g -= (p.W.dot(g) / p.W.sum()) * Vector::Ones(n);
             Z.col(i) = g;
