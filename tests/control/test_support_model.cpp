@@ -13,6 +13,7 @@
 #include "control/atom_responses.hpp"
 #include "control/state_operator.hpp"
 #include "control/support_model.hpp"
+#include "control/support_problem.hpp"
 #include "test_problems.hpp"
 
 using namespace madcones::control;
@@ -202,5 +203,40 @@ TEST_CASE("atom responses: the adjoint from kept columns is the adjoint of the s
         CHECK((kept.adjoint_of(atoms, x) - direct).lpNorm<Eigen::Infinity>() <= 1e-12 * direct.lpNorm<Eigen::Infinity>());
         CHECK(kept.kept_columns() == 6);
         CHECK((none.adjoint_of(atoms, x) - direct).lpNorm<Eigen::Infinity>() == 0.0);
+    }
+}
+
+TEST_CASE("support problem: a support holding the ground atom (no response) is solved to its KKT conditions",
+          "[control][support-model]") {
+    const ControlProblem p = ring(13, 40);
+    const StateOperator op(p.A, p.kernel);
+    AtomResponses responses(p, op);
+    // Every fourth control and the ground index, whose balanced unit control is zero.
+    std::vector<int> atoms = every_kth(40, 4, 1);
+    if (std::find(atoms.begin(), atoms.end(), op.ground()) == atoms.end()) atoms.push_back(op.ground());
+    responses.require(atoms);
+    const int s = static_cast<int>(atoms.size());
+    SupportProblem sp;
+    sp.H = responses.gram(atoms);
+    const int g = static_cast<int>(std::find(atoms.begin(), atoms.end(), op.ground()) - atoms.begin());
+    REQUIRE(sp.H.col(g).isZero(0.0));
+    sp.b.resize(s);
+    for (int a = 0; a < s; ++a) sp.b[a] = responses.data_gradient()[atoms[a]];
+    sp.cost = Vector::Constant(s, 1e-3);
+    sp.lower = Vector::Constant(s, -std::numeric_limits<double>::infinity());
+    sp.upper = Vector::Constant(s, std::numeric_limits<double>::infinity());
+    Vector zs(s);
+    for (int a = 0; a < s; ++a) zs[a] = (*p.kernel)[atoms[a]];
+    sp.z = zs;
+    sp.beta = p.kernel->dot(p.f);
+    const SupportSolution sol = solve_support_problem(sp, Vector::Zero(s), 0.0, 500);
+    REQUIRE(sol.converged);
+    CHECK(zs.dot(sol.x) == Approx(sp.beta).margin(1e-12));
+    CHECK(sol.x[g] != 0.0);  // the ground atom carries part of the balance: the path under test
+    const Vector phi = sp.b - sp.H * sol.x - sol.nu * zs;
+    for (int a = 0; a < s; ++a) {
+        const auto [lo, hi] = subdifferential(sp.cost[a], sp.lower[a], sp.upper[a], sol.x[a]);
+        CHECK(phi[a] >= lo - 1e-12);
+        CHECK(phi[a] <= hi + 1e-12);
     }
 }
