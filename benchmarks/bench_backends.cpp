@@ -607,9 +607,15 @@ int main(int argc, char** argv) {
             const CholeskyTiming cl = time_cholesky(L, floor_reps, budget);
             const CholeskyTiming ck = time_cholesky(K, floor_reps, budget);
             const CholeskyTiming ck_metis = time_cholesky(K, floor_reps, budget, CHOLMOD_METIS);
-            std::snprintf(line, sizeof line, "| %s | %d | %.3g / %.3g | %.3g / %.3g | %.4f / %.4f | %.2f |\n",
+            std::snprintf(line, sizeof line, "| %s | K | %d | %.3g / %.3g | %.3g / %.3g | %.4f / %.4f | %.2f |\n",
                           name.c_str(), ck.n, ck.lnz, ck_metis.lnz, ck.flops, ck_metis.flops, ck.numeric(),
                           ck_metis.numeric(), ck_metis.numeric() / ck.numeric());
+            t_order += line;
+            // L too: the active-point solver's one factor, whose solves are its whole cost.
+            const CholeskyTiming cl_metis = time_cholesky(L, floor_reps, budget, CHOLMOD_METIS);
+            std::snprintf(line, sizeof line, "| %s | L | %d | %.3g / %.3g | %.3g / %.3g | %.4f / %.4f | %.2f |\n",
+                          name.c_str(), cl.n, cl.lnz, cl_metis.lnz, cl.flops, cl_metis.flops, cl.numeric(),
+                          cl_metis.numeric(), cl_metis.numeric() / cl.numeric());
             t_order += line;
             const double full = base ? base->convex_seconds : std::nan("");
             std::snprintf(line, sizeof line,
@@ -741,9 +747,9 @@ int main(int argc, char** argv) {
                     "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|\n%s",
                     t_floor.c_str());
     if (!t_order.empty())
-        std::printf("\n### Fill-reducing ordering of K: CHOLMOD's default choice vs METIS (numeric factor + solve)\n\n"
-                    "| mesh | n | nnz factor default / METIS | flops default / METIS | seconds default / METIS | "
-                    "METIS / default |\n|---|---:|---:|---:|---:|---:|\n%s",
+        std::printf("\n### Fill-reducing ordering of K and L: CHOLMOD's default choice vs METIS (numeric factor + solve)\n\n"
+                    "| mesh | matrix | n | nnz factor default / METIS | flops default / METIS | seconds default / METIS | "
+                    "METIS / default |\n|---|---|---:|---:|---:|---:|---:|\n%s",
                     t_order.c_str());
     if (!t_stage2.empty())
         std::printf("\n### Stage II alone (empty γ schedule, cholmod) vs continuation N = 10\n\n"

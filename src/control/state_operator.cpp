@@ -5,6 +5,10 @@
 
 namespace madcones::control {
 
+namespace {
+constexpr int kNestedDissectionRows = 100000;
+}  // namespace
+
 StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel) : kernel_(kernel) {
     SparseMatrix G = A;
     if (kernel_) {
@@ -17,7 +21,17 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
     // The one symmetry tolerance of the engine (the low-rank backend requires symmetry too).
     symmetric_ = (G - SparseMatrix(G.transpose())).cwiseAbs().sum() <= 1e-12 * G.cwiseAbs().sum();
     if (symmetric_) {
-        cholesky_ = std::make_unique<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>>(G);
+        cholesky_ = std::make_unique<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>>();
+        if (G.rows() >= kNestedDissectionRows) {
+            // Nested dissection for large meshes: the factor's nonzeros, which every solve pays,
+            // fall by a quarter at 150k vertices (bunny00 refined once: 6.7e6 → 5.0e6) and more
+            // beyond; CHOLMOD's default tries METIS only when AMD's fill is poor, which it never
+            // was on these meshes.
+            cholesky_->cholmod().nmethods = 1;
+            cholesky_->cholmod().method[0].ordering = CHOLMOD_METIS;
+            cholesky_->cholmod().postorder = 1;
+        }
+        cholesky_->compute(G);
         ++factorizations_;
         if (cholesky_->info() != Eigen::Success) cholesky_.reset();
     }
