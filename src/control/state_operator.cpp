@@ -26,7 +26,8 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
             // Nested dissection for large meshes: the factor's nonzeros, which every solve pays,
             // fall by a quarter at 150k vertices (bunny00 refined once: 6.7e6 → 5.0e6) and more
             // beyond; CHOLMOD's default tries METIS only when AMD's fill is poor, which it never
-            // was on these meshes.
+            // was on these meshes. Below 100k rows METIS's analysis costs more than it saves (a
+            // 20k threshold: armadillo.obj 0.24 → 0.41 s, bunny00 1.11 → 1.17 s for a pdap solve).
             cholesky_->cholmod().nmethods = 1;
             cholesky_->cholmod().method[0].ordering = CHOLMOD_METIS;
             cholesky_->cholmod().postorder = 1;
