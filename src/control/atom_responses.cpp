@@ -70,6 +70,36 @@ Vector AtomResponses::adjoint_of(const std::vector<int>& atoms, const Vector& x)
     return phi;
 }
 
+const Vector* AtomResponses::kept_column(int atom) const {
+    const auto it = column_of_.find(atom);
+    if (it == column_of_.end()) return nullptr;
+    columns_.splice(columns_.end(), columns_, it->second);
+    return &it->second->second;
+}
+
+void AtomResponses::require_diagonal(const std::vector<int>& atoms) {
+    std::vector<int> fresh;
+    for (int j : atoms)
+        if (slot_[j] < 0 && !diagonal_.count(j)) fresh.push_back(j);
+    if (fresh.empty()) return;
+    const int n = p_.size(), k = static_cast<int>(fresh.size());
+    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, k);
+    for (int c = 0; c < k; ++c) {
+        E(fresh[c], c) = 1.0;
+        if (op_.has_kernel()) E.col(c) -= op_.kernel()[fresh[c]] * q_;
+    }
+    const Eigen::MatrixXd X = op_.solve_block(std::move(E));
+    for (int c = 0; c < k; ++c) {
+        const Vector x = project(X.col(c));
+        diagonal_[fresh[c]] = x.dot(p_.W.cwiseProduct(x));
+    }
+}
+
+double AtomResponses::diagonal(int atom) const {
+    if (slot_[atom] >= 0) return G_(slot_[atom], slot_[atom]);
+    return diagonal_.at(atom);
+}
+
 void AtomResponses::require(const std::vector<int>& atoms) {
     std::vector<int> fresh;
     for (int i : atoms)

@@ -46,6 +46,13 @@ public:
     // when every atom with x_a ≠ 0 has one, else by a state and an adjoint solve.
     Vector adjoint_of(const std::vector<int>& atoms, const Vector& x) const;
     int kept_columns() const { return static_cast<int>(columns_.size()); }
+    // R_a = H(·, a) over every control if kept (null otherwise); marks it recently used.
+    const Vector* kept_column(int atom) const;
+    // H_jj of `atoms` without meeting them: from the Gram matrix if met, else ‖Π A⁻¹ ê_j‖²_W by
+    // one block solve (half of what meeting an atom costs), kept. For screening candidates
+    // whose row against a support comes from the support's kept columns (support_model.hpp).
+    void require_diagonal(const std::vector<int>& atoms);
+    double diagonal(int atom) const;  // after require_diagonal() or require()
 
     // Make H available among `atoms` (every one becomes met; the new ones by block solves).
     void require(const std::vector<int>& atoms);
@@ -82,6 +89,7 @@ private:
     mutable std::list<std::pair<int, Vector>> columns_;
     mutable std::unordered_map<int, std::list<std::pair<int, Vector>>::iterator> column_of_;
     size_t max_columns_ = 0;
+    std::unordered_map<int, double> diagonal_;  // H_jj of atoms not met
 };
 
 }  // namespace madcones::control

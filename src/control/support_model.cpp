@@ -239,23 +239,39 @@ SupportModel::Addition SupportModel::best_addition(const Eigen::MatrixXd& inv, c
     for (int j : local_maxima)
         if (std::find(order.begin(), order.end(), j) == order.end()) order.push_back(j);
     if (order.empty()) return {};
-    std::vector<int> needed = atom_;
-    needed.insert(needed.end(), order.begin(), order.end());
-    h.require(needed);
-
     const int m = static_cast<int>(atom_.size());
+    // A screened atom's row against the support: from the support atoms' kept response columns
+    // when all are kept (then only its diagonal needs a solve, one instead of the two of
+    // meeting it), else from the Gram matrix. Removed slots and the atom being moved have zero
+    // rows in the inverse and zero values: they need no entry.
+    std::vector<const Vector*> column(m, nullptr);
+    bool from_columns = true;
+    for (int a = 0; a < m && from_columns; ++a)
+        if (alive_[a] && a != free_slot && !(column[a] = h.kept_column(atom_[a]))) from_columns = false;
+    if (from_columns) {
+        h.require_diagonal(order);
+    } else {
+        std::vector<int> needed = atom_;
+        needed.insert(needed.end(), order.begin(), order.end());
+        h.require(needed);
+    }
+    auto entry = [&](int a, int j) {
+        if (!from_columns) return h.gram(atom_[a], j);
+        return column[a] ? (*column[a])[j] : 0.0;
+    };
+
     Addition best;
     for (int j : order) {
-        // The bordering column and the gain from the Gram rows (consistent with the model).
+        // The bordering column and the gain from the same entries (consistent with the model).
         Vector c(m + offset_);
         if (offset_) c[0] = op.kernel()[j];
         double g = shared_->b[j] - nu * (offset_ ? op.kernel()[j] : 0.0);
         for (int a = 0; a < m; ++a) {
-            c[row(a)] = h.gram(atom_[a], j);
+            c[row(a)] = entry(a, j);
             g -= c[row(a)] * x[row(a)];
         }
         const Vector v = inv * c;
-        const double hjj = h.gram(j, j);
+        const double hjj = from_columns ? h.diagonal(j) : h.gram(j, j);
         const double s = hjj - c.dot(v);
         if (!(s > 1e-12 * hjj)) continue;
         const double drop = g * g / (2 * s), value = g / s;
