@@ -82,17 +82,9 @@ void AtomResponses::require_diagonal(const std::vector<int>& atoms) {
     for (int j : atoms)
         if (slot_[j] < 0 && !diagonal_.count(j)) fresh.push_back(j);
     if (fresh.empty()) return;
-    const int n = p_.size(), k = static_cast<int>(fresh.size());
-    Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, k);
-    for (int c = 0; c < k; ++c) {
-        E(fresh[c], c) = 1.0;
-        if (op_.has_kernel()) E.col(c) -= op_.kernel()[fresh[c]] * q_;
-    }
-    const Eigen::MatrixXd X = op_.solve_block(std::move(E));
-    for (int c = 0; c < k; ++c) {
-        const Vector x = project(X.col(c));
-        diagonal_[fresh[c]] = x.dot(p_.W.cwiseProduct(x));
-    }
+    const Eigen::MatrixXd X = state_responses(fresh);
+    for (size_t c = 0; c < fresh.size(); ++c)
+        diagonal_[fresh[c]] = X.col(static_cast<Eigen::Index>(c)).dot(p_.W.cwiseProduct(X.col(static_cast<Eigen::Index>(c))));
 }
 
 double AtomResponses::diagonal(int atom) const {
@@ -120,7 +112,7 @@ void AtomResponses::require(const std::vector<int>& atoms) {
         solve_new(std::vector<int>(fresh.begin() + start, fresh.begin() + std::min(fresh.size(), start + block)));
 }
 
-Eigen::MatrixXd AtomResponses::responses_of(const std::vector<int>& atoms) const {
+Eigen::MatrixXd AtomResponses::state_responses(const std::vector<int>& atoms) const {
     const int n = p_.size(), k = static_cast<int>(atoms.size());
     Eigen::MatrixXd E = Eigen::MatrixXd::Zero(n, k);
     for (int c = 0; c < k; ++c) {
@@ -128,7 +120,14 @@ Eigen::MatrixXd AtomResponses::responses_of(const std::vector<int>& atoms) const
         if (op_.has_kernel()) E.col(c) -= op_.kernel()[atoms[c]] * q_;
     }
     Eigen::MatrixXd X = op_.solve_block(std::move(E));
-    for (int c = 0; c < k; ++c) X.col(c) = p_.W.cwiseProduct(project(X.col(c)));
+    for (int c = 0; c < k; ++c) X.col(c) = project(X.col(c));
+    return X;
+}
+
+Eigen::MatrixXd AtomResponses::responses_of(const std::vector<int>& atoms) const {
+    const int k = static_cast<int>(atoms.size());
+    Eigen::MatrixXd X = state_responses(atoms);
+    for (int c = 0; c < k; ++c) X.col(c) = p_.W.cwiseProduct(X.col(c));
     Eigen::MatrixXd R = op_.solve_transposed_block(std::move(X));
     for (int c = 0; c < k; ++c) R.col(c) = balanced_dual(R.col(c));
     for (int c = 0; c < k && max_columns_ > 0; ++c) {

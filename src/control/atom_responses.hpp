@@ -71,6 +71,8 @@ private:
     Vector balanced_dual(Vector phi) const;
     void forget_all_but(const std::vector<int>& keep);
     void solve_new(const std::vector<int>& fresh);
+    // Π A⁻¹ ê_a of `atoms` (one block solve): their state responses.
+    Eigen::MatrixXd state_responses(const std::vector<int>& atoms) const;
     // The columns R_a of `atoms` (two block solves), kept within the column cap.
     Eigen::MatrixXd responses_of(const std::vector<int>& atoms) const;
 
