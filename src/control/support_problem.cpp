@@ -160,11 +160,12 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
             // H_FF x_F = r − ν z_F with z_Fᵀx_F = β': the factor of the Gram block (positive
             // definite for distinct atoms) and the Schur complement of the balance; pivoted QR
             // of the bordered matrix if the block is singular (an atom repeated in effect).
+            // Atom i's right-hand side in the free system (its term linear, the fixed ones moved over).
+            auto rhs = [&](int i) { return P.b[i] - P.cost[i] * sign[i] - H_fixed[i]; };
             Vector r(f), zf(f);
             for (int a = 0; a < f; ++a) {
-                const int i = free[a];
-                r[a] = P.b[i] - P.cost[i] * sign[i] - H_fixed[i];
-                zf[a] = balance ? (*P.z)[i] : 0.0;
+                r[a] = rhs(free[a]);
+                zf[a] = balance ? (*P.z)[free[a]] : 0.0;
             }
             double target = 0;
             if (balance) {
@@ -177,7 +178,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
             bool solved = factor_ok;
             if (solved && lone >= 0) {
                 const double zl = (*P.z)[lone];
-                nu = (P.b[lone] - P.cost[lone] * sign[lone] - H_fixed[lone]) / zl;
+                nu = rhs(lone) / zl;
                 xf = f > 0 ? factor.solve(r - nu * zf) : Vector();
                 xhat[lone] = (target - (f > 0 ? zf.dot(xf) : 0.0)) / zl;
                 solved = xf.allFinite() && std::isfinite(xhat[lone]);
@@ -202,7 +203,7 @@ SupportSolution solve_support_problem(const SupportProblem& P, const Vector& x0,
                 f = static_cast<int>(free.size());
                 r.conservativeResize(f);
                 zf.conservativeResize(f);
-                r[f - 1] = P.b[free[f - 1]] - P.cost[free[f - 1]] * sign[free[f - 1]] - H_fixed[free[f - 1]];
+                r[f - 1] = rhs(free[f - 1]);
                 zf[f - 1] = (*P.z)[free[f - 1]];
             }
             if (!solved) {
