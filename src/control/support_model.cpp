@@ -49,7 +49,6 @@ SupportModel::SupportModel(ActivePointSession& session, const ControlProblem& pr
     shared->problem = &problem;
     shared->addable = std::move(addable);
     shared->admissible = std::move(admissible);
-    shared->b = session.responses().data_gradient();
     shared_ = shared;
     refit();
 }
@@ -85,7 +84,7 @@ void SupportModel::refit() {
     Eigen::MatrixXd K = Eigen::MatrixXd::Zero(m + offset_, m + offset_);
     K.bottomRightCorner(m, m) = h.gram(atom_);
     Vector rhs(m + offset_);
-    for (int a = 0; a < m; ++a) rhs[row(a)] = shared_->b[atom_[a]];
+    for (int a = 0; a < m; ++a) rhs[row(a)] = b()[atom_[a]];
     if (offset_) {
         const StateOperator& op = session_->state_operator();
         for (int a = 0; a < m; ++a) K(0, row(a)) = K(row(a), 0) = op.kernel()[atom_[a]];
@@ -100,16 +99,15 @@ void SupportModel::refit() {
 }
 
 std::vector<int> SupportModel::cheapest_removals(int count) const {
-    std::vector<double> rise(removable_slot_.size());
+    std::vector<double> rises(removable_slot_.size());
     std::vector<int> order;
     for (size_t i = 0; i < removable_slot_.size(); ++i) {
         const int k = row(removable_slot_[i]);
-        const double pkk = inv_(k, k);
-        if (!(pkk > 0)) continue;  // the balance needs this atom
-        rise[i] = x_[k] * x_[k] / (2 * pkk);
+        if (!(inv_(k, k) > 0)) continue;  // the balance needs this atom
+        rises[i] = rise(k);
         order.push_back(static_cast<int>(i));
     }
-    std::sort(order.begin(), order.end(), [&](int a, int b) { return rise[a] < rise[b]; });
+    std::sort(order.begin(), order.end(), [&](int a, int c) { return rises[a] < rises[c]; });
     std::vector<int> out;
     for (int i : order) {
         if (static_cast<int>(out.size()) >= count) break;
@@ -130,9 +128,8 @@ int SupportModel::cheapest() const {
 
 double SupportModel::energy_after(int index) const {
     const int k = row(removable_slot_.at(index));
-    const double pkk = inv_(k, k);
-    if (!(pkk > 0)) return std::numeric_limits<double>::infinity();
-    return energy_ + x_[k] * x_[k] / (2 * pkk);
+    if (!(inv_(k, k) > 0)) return std::numeric_limits<double>::infinity();
+    return energy_ + rise(k);
 }
 
 Vector SupportModel::controls_after(int index) const {
@@ -148,7 +145,7 @@ void SupportModel::remove(int index) {
     const int s = removable_slot_.at(index);
     const int k = row(s);
     if (!(inv_(k, k) > 0)) throw std::runtime_error("SupportModel: the balance needs this atom");
-    energy_ += x_[k] * x_[k] / (2 * inv_(k, k));  // exact; the state would cost a solve per removal
+    energy_ += rise(k);  // exact; the state would cost a solve per removal
     downdate(inv_, x_, k);
     downdated_ = true;
     alive_[s] = 0;
@@ -184,9 +181,9 @@ bool SupportModel::exchange(int index, const AtomScreening& screening) {
     const int s = removable_slot_.at(index);
     const int k = row(s);
     if (!(inv_(k, k) > 0)) return false;
+    const double energy = energy_ + rise(k);
     Eigen::MatrixXd inv = inv_;
     Vector x = x_;
-    const double energy = energy_ + x[k] * x[k] / (2 * inv(k, k));
     downdate(inv, x, k);
     const Addition a = best_addition(inv, x, s, screening);
     if (a.atom < 0 || !(energy - a.drop < energy_ * (1 - 1e-10))) return false;
@@ -265,7 +262,7 @@ SupportModel::Addition SupportModel::best_addition(const Eigen::MatrixXd& inv, c
         // The bordering column and the gain from the same entries (consistent with the model).
         Vector c(m + offset_);
         if (offset_) c[0] = op.kernel()[j];
-        double g = shared_->b[j] - nu * (offset_ ? op.kernel()[j] : 0.0);
+        double g = b()[j] - nu * (offset_ ? op.kernel()[j] : 0.0);
         for (int a = 0; a < m; ++a) {
             c[row(a)] = entry(a, j);
             g -= c[row(a)] * x[row(a)];
@@ -284,8 +281,8 @@ SupportModel::Addition SupportModel::best_addition(const Eigen::MatrixXd& inv, c
     return best;
 }
 
-// Applies `a` to (inv, x) if J of the result (from H, exact whatever the inverse's accuracy)
-// is below `below`; returns the new atom's slot (−1: not applied).
+// Applies `a` to (inv, x) if J of the result (from the state, exact whatever the inverse's
+// accuracy) is below `below`; returns the new atom's slot (−1: not applied).
 int SupportModel::apply_addition(Eigen::MatrixXd inv, Vector x, const Addition& a, double below) {
     if (a.atom < 0) return -1;
     x -= a.v * a.value;

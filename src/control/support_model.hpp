@@ -14,12 +14,14 @@
 //    P follow by a rank-one update (the "optimal brain surgeon" step): O(|F|²);
 //  * adding atom j borders K by c = (z_j, H(F, j)): with v = P c and s = H_jj − cᵀv the new
 //    atom's value is g_j/s and J falls by g_j²/(2s), where g_j = (b − Hx − νz)_j is the
-//    adjoint φ_j of the current optimum — one state and one adjoint solve give it for every j,
-//    and only the screened atoms pay for their Gram rows (two solves each, cached by the session
-//    for every later move and for the active-point solves of the same problem);
+//    adjoint φ_j of the current optimum — the session's kept response columns give it for
+//    every j (else one state and one adjoint solve), and a screened atom's row H(F, j) comes
+//    from the same columns, so it pays only for its diagonal (one solve; without the columns,
+//    two for meeting it), cached by the session for later moves;
 //  * an exchange is a removal followed by the best addition, kept if J falls.
-// No n-vector is stored per atom, so raw supports of thousands of atoms fit: the cost is the
-// dense |F|×|F| algebra and the atoms' solves, not n·|F|² products.
+// The model itself holds no n-vector per atom (the session's column cache is capped), so raw
+// supports of thousands of atoms fit: the cost is the dense |F|×|F| algebra and the atoms'
+// solves, not n·|F|² products.
 #include <functional>
 #include <memory>
 #include <vector>
@@ -29,7 +31,7 @@
 
 namespace madcones::control {
 
-// The atoms an addition evaluates exactly (each new one costs two solves once).
+// The atoms an addition evaluates exactly (each new one costs a solve or two, once).
 struct AtomScreening {
     int top = 4;     // the largest first-order gains |g_j| (neighbours of the strongest peak)
     int peaks = 16;  // the largest local maxima of |g| over A's graph (distinct places)
@@ -89,8 +91,11 @@ private:
         const ControlProblem* problem = nullptr;
         std::vector<char> addable;
         Admissible admissible;
-        Vector b;  // the support problem's linear term, for every control
     };
+    // The support problem's linear term for every control (kept by the session).
+    const Vector& b() const { return session_->responses().data_gradient(); }
+    // J's rise when the variable in row k is fixed at 0 (P_kk > 0).
+    double rise(int k) const { return x_[k] * x_[k] / (2 * inv_(k, k)); }
     ActivePointSession* session_;
     std::shared_ptr<const Shared> shared_;
     std::vector<int> atom_;            // control index of each model variable (slot)

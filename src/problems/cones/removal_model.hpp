@@ -25,7 +25,7 @@
 
 namespace madcones::problems {
 
-// The vertices a move or an addition evaluates exactly (each new one costs two solves, once).
+// The vertices a move or an addition evaluates exactly (each new one costs a solve or two, once).
 using SiteScreening = control::AtomScreening;
 
 class RemovalModel {
