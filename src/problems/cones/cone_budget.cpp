@@ -240,7 +240,9 @@ private:
         }
     }
 
-    // A dense removal model of |F| cones costs n·|F|² (H = ZᵀWZ): keep it to seconds.
+    // Limits set when the removal model formed H = ZᵀWZ (n·|F|²). The model now reads H from
+    // the session and costs the atoms' solves and |F|³, but the limits are kept so that the
+    // search visits the same candidates (doc/cone-budgets.md; larger starts not yet measured).
     // `deep` starts are extra (quality only): a tighter limit keeps them to about a second;
     // the rich start may be the only way to meet the budget (boot: merged candidates never do).
     bool model_fits(int cones, bool deep = false) const {
