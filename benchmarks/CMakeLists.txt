@@ -8,3 +8,5 @@ add_executable(bench_backends bench_backends.cpp)
 target_link_libraries(bench_backends PRIVATE problems io control fem)
 target_compile_definitions(bench_backends PRIVATE MADCONES_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                                   MADCONES_CGAL_MESHES_DIR="${MADCONES_CGAL_MESHES}")
+add_executable(bench_block_solve bench_block_solve.cpp)
+target_link_libraries(bench_block_solve PRIVATE control io fem)
