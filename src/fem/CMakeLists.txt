@@ -4,6 +4,7 @@ add_library(fem
   partition.cpp
   refinement.cpp
   components.cpp
+  cut_graph.cpp
 )
 target_include_directories(fem PUBLIC ${PROJECT_SOURCE_DIR}/src)
 target_link_libraries(fem PUBLIC Eigen3::Eigen)

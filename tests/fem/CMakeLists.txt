@@ -5,6 +5,7 @@ add_executable(test_fem
   test_cgal_meshes.cpp
   test_poisson_convergence.cpp
   test_components.cpp
+  test_cut_graph.cpp
 )
 target_link_libraries(test_fem PRIVATE fem io test_main)
 target_compile_definitions(test_fem PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
