@@ -32,7 +32,7 @@ using namespace madcones;
 int main(int argc, char** argv) {
     if (argc < 2 || std::string(argv[1]) == "--help") {
         std::printf("usage: %s MESH [WIDTH...]\n"
-                    "  seconds per right-hand side of block solves with the Cholesky factor of the\n"
+                    "  milliseconds per right-hand side of block solves with the Cholesky factor of the\n"
                     "  cotan Laplacian (default widths 1 4 8 16 32 64 128)\n",
                     argv[0]);
         return argc < 2 ? 2 : 0;

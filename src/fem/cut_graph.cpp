@@ -31,7 +31,8 @@ int other_end(const Edge& e, int v) { return e.v0 == v ? e.v1 : e.v0; }
 
 }  // namespace
 
-Triangles CutGraph::cut_triangles(int num_triangles) const {
+Triangles CutGraph::cut_triangles() const {
+    const int num_triangles = static_cast<int>(corner_wedge.size()) / 3;
     Triangles T(num_triangles, 3);
     for (int t = 0; t < num_triangles; ++t)
         for (int c = 0; c < 3; ++c) T(t, c) = corner_wedge[3 * t + c];

@@ -33,7 +33,7 @@ struct CutGraph {
     int num_cut_edges = 0;
     int num_wedges() const { return static_cast<int>(wedge_vertex.size()); }
     // The cut mesh: triangle t with corner c at wedge corner_wedge[3t + c].
-    Triangles cut_triangles(int num_triangles) const;
+    Triangles cut_triangles() const;
 };
 
 // Throws std::invalid_argument if the mesh is not a connected orientable manifold, or if a

@@ -29,7 +29,7 @@ std::vector<int> spread(int n, int count) {
 
 void check_disc(const fem::SurfaceMesh& mesh, const fem::Topology& topology, const std::vector<int>& required) {
     const fem::CutGraph cut = fem::make_cut_graph(mesh, topology, required);
-    const fem::Topology disc(cut.cut_triangles(mesh.num_triangles()), cut.num_wedges());
+    const fem::Topology disc(cut.cut_triangles(), cut.num_wedges());
     CHECK(disc.is_manifold());
     CHECK(disc.num_components() == 1);
     CHECK(disc.euler_characteristic() == 1);
