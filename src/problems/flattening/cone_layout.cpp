@@ -1,0 +1,182 @@
+#include "problems/flattening/cone_layout.hpp"
+
+#include <Eigen/CholmodSupport>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "control/state_operator.hpp"
+#include "fem/partition.hpp"
+
+namespace madcones::problems {
+
+namespace {
+
+long long edge_key(int a, int b) { return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a; }
+
+double signed_area(const Eigen::MatrixX2d& uv, int a, int b, int c) {
+    const Eigen::Vector2d p = uv.row(b) - uv.row(a), q = uv.row(c) - uv.row(a);
+    return 0.5 * (p.x() * q.y() - p.y() * q.x());
+}
+
+}  // namespace
+
+fem::Vector closed_surface_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& phi) {
+    const int n = geometry.mesh().num_vertices();
+    const control::StateOperator op(geometry.cotan_laplacian(), fem::Vector::Ones(n));
+    fem::Vector u = op.solve(phi - geometry.angle_defect());
+    u.array() -= u.mean();
+    return u;
+}
+
+ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const fem::Topology& topology = geometry.topology();
+    ConeLayout out;
+    out.cut = fem::make_cut_graph(mesh, topology, cones);
+    if (topology.is_closed() && out.cut.num_cut_edges == 0)
+        throw std::invalid_argument("a closed surface of genus 0 needs at least two cones to be cut open");
+
+    // The cut mesh: one vertex per wedge, at its mesh vertex's position.
+    const int nw = out.cut.num_wedges();
+    fem::SurfaceMesh disc;
+    disc.positions.resize(nw, 3);
+    fem::Vector u_disc(nw);
+    for (int w = 0; w < nw; ++w) {
+        disc.positions.row(w) = mesh.positions.row(out.cut.wedge_vertex[w]);
+        u_disc[w] = u[out.cut.wedge_vertex[w]];
+    }
+    disc.triangles = out.cut.cut_triangles();
+    const fem::Topology disc_topology(disc.triangles, nw);
+    const fem::MeshGeometry disc_geometry(disc, disc_topology);
+    if (disc_topology.boundary_loops().size() != 1) throw std::logic_error("cone layout: the cut mesh is not a disc");
+    out.boundary_wedges = disc_topology.boundary_loops().front();
+    const std::vector<int>& loop = out.boundary_wedges;
+    const int nb = static_cast<int>(loop.size());
+
+    // Turning angles of the scaled metric at the boundary wedges (they sum to 2π).
+    const fem::Vector Lu = disc_geometry.cotan_laplacian() * u_disc;
+    std::vector<double> direction(nb);
+    double alpha = 0;
+    for (int i = 0; i < nb; ++i) {
+        if (i > 0) alpha += (std::numbers::pi - disc_geometry.angle_sums()[loop[i]]) + Lu[loop[i]];
+        direction[i] = alpha;
+    }
+
+    // One scaled length per mesh edge on the boundary (a seam's two sides share it), closed by
+    // the least change Σ (ℓ*_e − ℓ̃_e)² / ℓ̃_e with Σ_e ℓ*_e S_e = 0, S_e the sum of the unit
+    // tangents of e's occurrences.
+    // (Topology has no vertex-pair lookup; a map over the edges, once per layout.)
+    std::unordered_map<long long, int> edge_of;
+    for (int e = 0; e < topology.num_edges(); ++e) edge_of[edge_key(topology.edges()[e].v0, topology.edges()[e].v1)] = e;
+    std::unordered_map<int, int> slot;  // mesh edge → index among the boundary's edges
+    std::vector<int> occurrence(nb);
+    std::vector<double> scaled;
+    std::vector<Eigen::Vector2d> tangent_sum;
+    for (int i = 0; i < nb; ++i) {
+        const int a = out.cut.wedge_vertex[loop[i]], b = out.cut.wedge_vertex[loop[(i + 1) % nb]];
+        const int e = edge_of.at(edge_key(a, b));
+        auto [it, fresh] = slot.emplace(e, static_cast<int>(scaled.size()));
+        if (fresh) {
+            scaled.push_back(std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm());
+            tangent_sum.push_back(Eigen::Vector2d::Zero());
+        }
+        occurrence[i] = it->second;
+        tangent_sum[it->second] += Eigen::Vector2d(std::cos(direction[i]), std::sin(direction[i]));
+    }
+    Eigen::Matrix2d N = Eigen::Matrix2d::Zero();
+    Eigen::Vector2d gap = Eigen::Vector2d::Zero();
+    for (size_t k = 0; k < scaled.size(); ++k) {
+        N += scaled[k] * tangent_sum[k] * tangent_sum[k].transpose();
+        gap += scaled[k] * tangent_sum[k];
+    }
+    // N is singular when every boundary edge is a seam whose sides cancel (a torus without
+    // cones): the curve then closes by itself in that direction, and no length changes for it.
+    double total_length = 0;
+    for (double l : scaled) total_length += l;
+    Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> eig(N);
+    Eigen::Vector2d lambda = Eigen::Vector2d::Zero();
+    for (int k = 0; k < 2; ++k)  // directions in which seams cancel need (and allow) no change
+        if (eig.eigenvalues()[k] > 1e-12 * total_length)
+            lambda += eig.eigenvectors().col(k) * (eig.eigenvectors().col(k).dot(gap) / eig.eigenvalues()[k]);
+    double change = 0, norm = 0;
+    std::vector<double> closed(scaled.size());
+    for (size_t k = 0; k < scaled.size(); ++k) {
+        closed[k] = scaled[k] - scaled[k] * tangent_sum[k].dot(lambda);
+        change += (closed[k] - scaled[k]) * (closed[k] - scaled[k]);
+        norm += scaled[k] * scaled[k];
+    }
+    out.closing_correction = std::sqrt(change / norm);
+
+    // The boundary polygon, then x and y harmonic inside (cotan weights of the input mesh).
+    out.uv = Eigen::MatrixX2d::Zero(nw, 2);
+    Eigen::Vector2d point = Eigen::Vector2d::Zero();
+    std::vector<double> arc(nb);
+    double perimeter = 0;
+    for (int i = 0; i < nb; ++i) {
+        out.uv.row(loop[i]) = point;
+        arc[i] = perimeter;
+        point += closed[occurrence[i]] * Eigen::Vector2d(std::cos(direction[i]), std::sin(direction[i]));
+        perimeter += closed[occurrence[i]];
+    }
+    // What the correction could not close (round-off, or a direction in which seams cancel:
+    // on knot1 5e-10) is spread along the curve by arc length instead of left in one edge.
+    for (int i = 0; i < nb; ++i) out.uv.row(loop[i]) -= (arc[i] / perimeter) * point.transpose();
+    const fem::VertexPartition partition(disc_topology);
+    if (partition.num_interior() > 0) {
+        const auto blocks = partition.blocks(disc_geometry.cotan_laplacian());
+        Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior(blocks.II);
+        if (interior.info() != Eigen::Success) throw std::runtime_error("cone layout: the cut mesh's Laplacian is not positive definite");
+        for (int d = 0; d < 2; ++d) {
+            const fem::Vector xb = partition.restrict_boundary(out.uv.col(d));
+            const fem::Vector xi = interior.solve(-(blocks.IB * xb));
+            out.uv.col(d) = partition.assemble(xi, xb);
+        }
+    }
+    return out;
+}
+
+LayoutQuality measure_layout(const fem::MeshGeometry& geometry, const ConeLayout& layout) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const fem::Topology& topology = geometry.topology();
+    const int f = mesh.num_triangles();
+    LayoutQuality q;
+    q.angle_sum = fem::Vector::Zero(mesh.num_vertices());
+    q.log_area.resize(f);
+    const auto& wedge = layout.cut.corner_wedge;
+    for (int t = 0; t < f; ++t) {
+        const int w[3] = {wedge[3 * t], wedge[3 * t + 1], wedge[3 * t + 2]};
+        const double area = signed_area(layout.uv, w[0], w[1], w[2]);
+        if (!(area > 0)) ++q.flipped;
+        q.log_area[t] = std::log(std::abs(area) / geometry.triangle_areas()[t]);
+        for (int c = 0; c < 3; ++c) {
+            const Eigen::Vector2d p = layout.uv.row(w[(c + 1) % 3]) - layout.uv.row(w[c]);
+            const Eigen::Vector2d r = layout.uv.row(w[(c + 2) % 3]) - layout.uv.row(w[c]);
+            q.angle_sum[mesh.triangles(t, c)] += std::atan2(std::abs(p.x() * r.y() - p.y() * r.x()), p.dot(r));
+        }
+    }
+    double seam_length = 0;
+    int seam_sides = 0;
+    for (int e = 0; e < topology.num_edges(); ++e) {
+        if (!layout.cut.cut[e]) continue;
+        double length[2];
+        for (int s = 0; s < 2; ++s) {
+            const int t = topology.edge_triangles(e)[s];
+            int wa = -1, wb = -1;
+            for (int c = 0; c < 3; ++c) {
+                if (mesh.triangles(t, c) == topology.edges()[e].v0) wa = wedge[3 * t + c];
+                if (mesh.triangles(t, c) == topology.edges()[e].v1) wb = wedge[3 * t + c];
+            }
+            length[s] = (layout.uv.row(wa) - layout.uv.row(wb)).norm();
+        }
+        q.seam_mismatch = std::max(q.seam_mismatch, std::abs(length[0] - length[1]));
+        seam_length += length[0] + length[1];
+        seam_sides += 2;
+    }
+    if (seam_sides > 0) q.seam_mismatch /= seam_length / seam_sides;
+    return q;
+}
+
+}  // namespace madcones::problems

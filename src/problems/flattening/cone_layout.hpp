@@ -1,0 +1,47 @@
+#pragma once
+// The UV layout of a mesh flattened with cones, given the log scale factor u of the
+// conformal metric e^{2u}g (doc/flattening.md §3–4): the mesh is cut into a disc through the
+// cones (fem/cut_graph.hpp); the disc's boundary polygon gets the scaled edge lengths
+// e^{(u_i+u_j)/2} ℓ_ij, one length per mesh edge so that both sides of a seam agree, and the
+// turning angles that u's curvature change implies,
+//     k̃_w = (π − Σ_corners of wedge w θ) + (L_D u)_w      (L_D: cotan Laplacian of the cut mesh),
+// closed by the smallest length correction; x and y are extended harmonically inside with one
+// factorisation of L_D's interior block. Around every vertex the layout's angles then sum to
+// Σθ − (Lu)_v: 2π − φ_v for the u that solves L u = φ − Ω (a cone of curvature φ_v), 2π where
+// φ_v = 0 — exactly, up to the accuracy of u, because only lengths are corrected.
+#include <Eigen/Core>
+#include <vector>
+
+#include "fem/cut_graph.hpp"
+#include "fem/geometry.hpp"
+
+namespace madcones::problems {
+
+struct ConeLayout {
+    fem::CutGraph cut;
+    Eigen::MatrixX2d uv;               // per wedge
+    std::vector<int> boundary_wedges;  // the disc's boundary, counter-clockwise
+    double closing_correction = 0;     // ‖ℓ* − ℓ̃‖ / ‖ℓ̃‖ of the boundary lengths
+};
+
+// `cones`: the vertices the cut must pass through (those with φ ≠ 0). Throws
+// std::invalid_argument if the mesh cannot be cut into a disc (not a connected orientable
+// manifold, or a closed genus-0 surface with fewer than two cones).
+ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones);
+
+// u of a closed surface with cone curvatures φ (Σφ = 2πχ): L u = φ − Ω, mean zero.
+fem::Vector closed_surface_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& phi);
+
+// Measured on a layout: angle sums per vertex (over its wedges), per face log area ratio
+// log(A_uv / A_mesh) and the largest difference between the two sides of a seam, relative to
+// the mean seam edge length (relative to each edge's own length it would measure round-off
+// in the edges that a strongly shrinking cone makes 1e-11 long).
+struct LayoutQuality {
+    fem::Vector angle_sum;      // per mesh vertex
+    fem::Vector log_area;       // per face
+    int flipped = 0;            // faces with non-positive signed UV area
+    double seam_mismatch = 0;   // max over cut edges of |ℓ_side1 − ℓ_side2| / mean seam ℓ
+};
+LayoutQuality measure_layout(const fem::MeshGeometry& geometry, const ConeLayout& layout);
+
+}  // namespace madcones::problems
