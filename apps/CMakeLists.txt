@@ -1,7 +1,7 @@
 # Thin command-line front ends over the library modules.
 
 # What every app shares beyond header-only helpers: the --version text (library versions).
-add_library(app_common STATIC common/version_text.cpp)
+add_library(app_common STATIC common/version_text.cpp common/flattening_report.cpp common/uv_pictures.cpp)
 target_include_directories(app_common PUBLIC ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(app_common PUBLIC problems io control CLI11::CLI11 gmsh::gmsh PkgConfig::HDF5 OpenMeshCore)
 
@@ -29,3 +29,10 @@ add_executable(madcones-study study/main.cpp)
 target_include_directories(madcones-study PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
 target_link_libraries(madcones-study PRIVATE app_common study problems io control fem CLI11::CLI11)
 configure_file(${PROJECT_SOURCE_DIR}/scripts/madcones_study_plot.py ${CMAKE_CURRENT_BINARY_DIR}/madcones-study-plot @ONLY)
+
+# The flattening of a mesh with a given cone list (doc/flattening.md), and the renderer of its
+# two pictures (Python, from the UV OBJ), which madcones --output uses too.
+add_executable(madcones-flatten flatten/main.cpp)
+target_include_directories(madcones-flatten PRIVATE ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/generated)
+target_link_libraries(madcones-flatten PRIVATE app_common problems io fem CLI11::CLI11)
+configure_file(${PROJECT_SOURCE_DIR}/scripts/madcones_render_uv.py ${CMAKE_CURRENT_BINARY_DIR}/madcones-render-uv @ONLY)

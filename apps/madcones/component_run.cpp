@@ -123,4 +123,13 @@ void solve_component(ComponentRun& c, const RunOptions& o, const io::VertexNumbe
     }
 }
 
+void flatten_component(ComponentRun& c) {
+    const auto& fin = c.result().final_configuration();
+    try {
+        c.flattening = problems::flatten_with_cones(*c.geometry, fin.fields.log_scale, fin.cones);
+    } catch (const std::invalid_argument& e) {
+        c.flattening_error = e.what();
+    }
+}
+
 }  // namespace madcones::app

@@ -4,15 +4,18 @@
 // several components is several of these (run.cpp); the results files combine them
 // (result_files.hpp, doc/components.md).
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "apps/common/flattening_report.hpp"
 #include "apps/madcones/run_options.hpp"
 #include "fem/geometry.hpp"
 #include "fem/topology.hpp"
 #include "io/vertex_numbering.hpp"
 #include "problems/cones/cone_budget.hpp"
 #include "problems/cones/multires.hpp"
+#include "problems/flattening/flattening.hpp"
 
 namespace madcones::app {
 
@@ -32,6 +35,11 @@ struct ComponentRun {
     problems::BudgetResult budget;
     problems::ConeResult direct;
     problems::MultiresReport multires;
+    // The flattening with the final cones (flatten_component); empty if not asked for or if
+    // the mesh cannot be cut through them, then flattening_error says why.
+    std::optional<problems::Flattening> flattening;
+    std::string flattening_error;
+    FlatteningOutcome flattening_outcome() const { return {flattening, flattening_error}; }
 
     const problems::ConeResult& result() const { return budget_mode ? budget.result : direct; }
     const problems::ConeProblem& used_problem() const { return budget_mode ? *budget.problem : *problem; }
@@ -49,5 +57,11 @@ struct ComponentRun {
 // are left to those; `whole` is the numbering the indices are checked against.
 void solve_component(ComponentRun& run, const RunOptions& options, const io::VertexNumbering& whole,
                      const std::string& label);
+
+// The UV layout of the solved component with its final cones and their log scale factor,
+// on the unit-area mesh (doc/flattening.md). A layout that cannot be made (the cut fails)
+// leaves `flattening` empty and says why in `flattening_error`; one that is made but flips
+// triangles is kept, its stats say so.
+void flatten_component(ComponentRun& run);
 
 }  // namespace madcones::app

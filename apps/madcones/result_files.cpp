@@ -1,15 +1,19 @@
 #include "apps/madcones/result_files.hpp"
 
+#include <array>
 #include <chrono>
+#include <optional>
 #include <cstdlib>
 #include <ctime>
 #include <iostream>
 
 #include "apps/common/interrupts.hpp"
 #include "apps/madcones/option_table.hpp"
-#include "apps/madcones/shell.hpp"
+#include "apps/common/shell.hpp"
+#include "apps/common/uv_pictures.hpp"
 #include "io/msh_views.hpp"
 #include "io/output_set.hpp"
+#include "io/write_uv_obj.hpp"
 #include "madcones/version.hpp"
 #include "problems/cones/component_results_file.hpp"
 #include "problems/cones/cone_file.hpp"
@@ -40,7 +44,7 @@ problems::Provenance provenance_of(const RunOptions& o) {
 problems::ResultsFileContent content_of(const RunOptions& o, const ComponentRun& run, double total_seconds) {
     return {run.original, run.unit, run.scale, *run.topology, run.used_problem(), run.result(),
             run_parameters(o, run.result()), provenance_of(o), total_seconds, run.budget_result(),
-            file_vertices(run.numbering, run.unit.num_vertices())};
+            file_vertices(run.numbering, run.unit.num_vertices()), run.flattening ? &*run.flattening : nullptr};
 }
 
 // One field over the solved mesh: each component's values on its vertices.
@@ -52,6 +56,46 @@ fem::Vector combined(const ResultFilesInput& in, const fem::Vector& (*pick)(cons
         for (size_t v = 0; v < run->vertex.size(); ++v) whole[run->vertex[v]] = values[static_cast<Eigen::Index>(v)];
     }
     return whole;
+}
+
+// The UV layouts of all components in one atlas over the solved mesh: each component's
+// wedges after the previous ones', its layout moved right of theirs with a gap of 5 % of the
+// widest, so that the charts do not overlap. Empty if some component has no layout.
+struct Atlas {
+    std::vector<int> corner_uv;
+    Eigen::MatrixX2d uv;
+    std::vector<std::array<int, 2>> seams;
+};
+std::optional<Atlas> uv_atlas(const ResultFilesInput& in) {
+    Atlas a;
+    a.corner_uv.assign(3 * static_cast<size_t>(in.mesh.num_triangles()), -1);
+    int wedges = 0;
+    double widest = 0;
+    for (const auto& run : in.runs) {
+        if (!run->flattening) return std::nullopt;
+        wedges += run->flattening->layout.cut.num_wedges();
+        const auto& uv = run->flattening->layout.uv;
+        widest = std::max(widest, uv.col(0).maxCoeff() - uv.col(0).minCoeff());
+    }
+    a.uv.resize(wedges, 2);
+    int offset = 0;
+    double x = 0;
+    for (const auto& run : in.runs) {
+        const auto& layout = run->flattening->layout;
+        const int nw = layout.cut.num_wedges();
+        Eigen::MatrixX2d uv = layout.uv;
+        uv.col(0).array() += x - uv.col(0).minCoeff();
+        uv.col(1).array() -= uv.col(1).minCoeff();
+        x += uv.col(0).maxCoeff() - x + 0.05 * widest;
+        a.uv.middleRows(offset, nw) = uv;
+        for (size_t t = 0; t < run->triangle.size(); ++t)
+            for (int k = 0; k < 3; ++k) a.corner_uv[3 * run->triangle[t] + k] = offset + layout.cut.corner_wedge[3 * t + k];
+        const auto& edges = run->topology->edges();
+        for (int e = 0; e < run->topology->num_edges(); ++e)
+            if (layout.cut.cut[e]) a.seams.push_back({run->vertex[edges[e].v0], run->vertex[edges[e].v1]});
+        offset += nw;
+    }
+    return a;
 }
 
 }  // namespace
@@ -69,14 +113,16 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
         problems::CombinedResultsContent content{in.mesh, file_vertices(in.numbering, in.mesh.num_vertices()), {},
                                                  run_parameters(o, in.runs.front()->result()), provenance_of(o),
                                                  in.total_seconds, in.components_in_file};
-        for (const auto& run : in.runs) content.components.push_back({content_of(o, *run, in.total_seconds), run->vertex});
+        for (const auto& run : in.runs) content.components.push_back({content_of(o, *run, in.total_seconds), run->vertex, run->triangle});
         problems::write_component_results_h5(h5, content);
     } else {
         problems::write_results_h5(h5, content_of(o, *in.runs.front(), in.total_seconds));
     }
     InterruptWatch::check();
+    bool all_flattened = true;
+    for (const auto& run : in.runs) all_flattened &= run->flattening.has_value();
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.mesh.num_vertices(),
-                                 in.mesh.num_triangles());
+                                 in.mesh.num_triangles(), all_flattened);
     using R = problems::ConeResult;
     io::write_msh_with_views(out.stage(prefix + ".msh"), in.mesh,
                              {{"log scale factor", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.log_scale; })},
@@ -98,6 +144,18 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
             file_cones.push_back({run->numbering.to_file(c.vertex) - run->numbering.base(), c.angle});
     problems::write_cone_file(out.stage(prefix + ".cones.txt"), file_cones, header, in.numbering.base());
     InterruptWatch::check();
+    if (o.flatten) {
+        if (const auto atlas = uv_atlas(in)) {
+            const auto obj = out.stage(prefix + ".uv.obj");
+            io::write_uv_obj(obj, {in.mesh, atlas->corner_uv, atlas->uv, atlas->seams,
+                                   "flattening of " + o.input + " with its final cones, written by madcones " + kVersion +
+                                       "\nv: the mesh as solved (file order); vt: one per UV vertex; f v/vt; l: the seams"});
+            if (o.pictures) render_uv_pictures(out, obj, prefix, "madcones", o.input);
+        } else
+            std::cerr << "madcones: warning: " << prefix << ".uv.obj not written: "
+                      << (several ? "a component" : "the surface") << " could not be flattened with its final cones\n";
+        InterruptWatch::check();
+    }
     if (o.pictures) {
         // Pictures are rendered from the (staged) results file by the Python tool; if Python,
         // h5py or matplotlib is missing the run still succeeds, with a warning. Several

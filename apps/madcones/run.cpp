@@ -7,7 +7,8 @@
 #include <numbers>
 
 #include "apps/madcones/component_run.hpp"
-#include "apps/madcones/json_writer.hpp"
+#include "apps/common/flattening_report.hpp"
+#include "apps/common/json_writer.hpp"
 #include "apps/madcones/option_table.hpp"
 #include "apps/madcones/result_files.hpp"
 #include "fem/components.hpp"
@@ -67,6 +68,7 @@ void print_summary(std::FILE* out, const ComponentRun& run) {
                      plural(r.reoptimized->cones.size(), "cone").c_str(), angles(*r.reoptimized).c_str(), r.reoptimized->energy);
     else
         std::fprintf(out, "  final       the merged cones (re-optimisation: %s)\n", r.reoptimization_note.c_str());
+    print_flattening_line(out, run.flattening_outcome());
 }
 
 void print_budget_summary(std::FILE* out, const problems::BudgetResult& b) {
@@ -115,6 +117,16 @@ void print_components_summary(std::FILE* out, const std::vector<std::unique_ptr<
     }
     std::fprintf(out, "  total       %s, energy %.10g (sum over the components, each on unit area), %s\n",
                  plural(cones, "final cone").c_str(), energy, converged ? "all converged" : "NOT ALL CONVERGED");
+    int flattened = 0, valid = 0, flipped = 0;
+    for (const auto& run : runs) {
+        flattened += run->flattening.has_value() || !run->flattening_error.empty();
+        if (!run->flattening) continue;
+        valid += run->flattening->stats.valid;
+        flipped += run->flattening->stats.flipped;
+    }
+    if (flattened)
+        std::fprintf(out, "  flattening  %d of %s valid, %s flipped (one chart per component in the UV atlas)\n", valid,
+                     plural(runs.size(), "component").c_str(), plural(flipped, "triangle").c_str());
 }
 
 // A final cone of angle defect ≥ 2π has no positive cone angle: no flattening realises it.
@@ -210,6 +222,7 @@ JsonObject json_solve(const ComponentRun& run) {
         .add("rms_u_final", problems::rms_log_scale(problem, fin.fields))
         .add("solve_seconds", r.solve.seconds);
     for (const auto& [name, v] : r.solve.backend_counters) j.add("backend_" + name, v);
+    add_flattening_keys(j, run.flattening_outcome());
     if (const auto* b = run.budget_result()) {
         j.add("budget_kind", b->kind == problems::BudgetOptions::Kind::max_rms_u ? "max_rms_u" : "max_cones")
             .add("budget_bound", b->bound)
@@ -311,6 +324,9 @@ std::string json_components(const RunOptions& o, const std::vector<std::unique_p
         .add("components_in_file", sel.components_in_file)
         .add("components_solved", static_cast<int>(runs.size()));
     if (budget) j.add("budget_met", budget_met);
+    std::vector<FlatteningOutcome> flattenings;
+    for (const auto& run : runs) flattenings.push_back(run->flattening_outcome());
+    add_flattening_totals(j, flattenings);
     j.add("index_base", numbering.base())
         .add("mesh_renumbered", numbering.renumbered())
         .raw("final_cones", cones_list + "]")
@@ -428,6 +444,10 @@ int run(const RunOptions& o) {
                                                       std::move(part.triangle)));
         solve_component(*runs.back(), o, numbering, label);
         warn_unusable_cones(*runs.back());
+        if (o.flatten) {
+            flatten_component(*runs.back());
+            warn_invalid_flattening(runs.back()->flattening_outcome(), "madcones", label.empty() ? o.input : o.input + " (" + label + ")");
+        }
     }
 
     std::vector<std::filesystem::path> files;

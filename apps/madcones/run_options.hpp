@@ -53,6 +53,7 @@ struct RunOptions {
     bool json = false;
     bool quiet = false;
     bool pictures = true;
+    bool flatten = true;  // the UV layout of the final cones (doc/flattening.md)
     // Meshes of several connected components (doc/components.md): each is solved on its own.
     bool largest_component = false;  // keep only the largest (by triangles)
     int min_component_faces = 1;     // drop components with fewer triangles

@@ -12,7 +12,7 @@
 
 #include "apps/common/cli_util.hpp"
 #include "apps/common/version_text.hpp"
-#include "apps/madcones/shell.hpp"
+#include "apps/common/shell.hpp"
 #include "control/backend_factory.hpp"
 #include "control/petsc_session.hpp"
 #include "io/output_set.hpp"

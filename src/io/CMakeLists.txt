@@ -10,7 +10,7 @@ add_library(io
   text_lines.cpp
   mesh_format.cpp
   validate_mesh.cpp
-  write_mesh.cpp
+  write_mesh.cpp write_uv_obj.cpp
   atomic_output.cpp
   gmsh_session.cpp
   gmsh_triangles.cpp

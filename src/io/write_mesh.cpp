@@ -14,18 +14,13 @@
 #include "io/gmsh_session.hpp"
 #include "io/mesh_error.hpp"
 #include "io/mesh_format.hpp"
+#include "io/shortest_double.hpp"
 
 namespace madcones::io {
 
 namespace {
 
-// Shortest text that parses back to the same double (std::to_chars), so text formats
-// round-trip exactly without 17-digit noise.
-void put(std::ostream& out, double x) {
-    char buffer[32];
-    const auto result = std::to_chars(buffer, buffer + sizeof buffer, x);
-    out.write(buffer, result.ptr - buffer);
-}
+void put(std::ostream& out, double x) { write_shortest(out, x); }
 
 // The three text formats are a header plus one line per vertex and per triangle; writing
 // them directly (rather than through an OpenMesh TriMesh) keeps double precision --

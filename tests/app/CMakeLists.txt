@@ -1,12 +1,14 @@
 # End-to-end tests of the command-line apps (run as subprocesses).
-add_executable(test_app test_cli.cpp test_cli_indices.cpp test_budget_cli.cpp test_components_cli.cpp)
-target_link_libraries(test_app PRIVATE test_main)
+add_executable(test_app test_cli.cpp test_cli_indices.cpp test_budget_cli.cpp test_components_cli.cpp test_flatten_cli.cpp)
+# OpenMesh: the flattening's OBJ is read back by a library that is not ours.
+target_link_libraries(test_app PRIVATE test_main OpenMeshCore)
 # madcones-study too: the doc tests below run it (and madcones-render / madcones-study-plot,
 # scripts that configure puts beside the executables).
-add_dependencies(test_app madcones madcones-inspect madcones-study)
+add_dependencies(test_app madcones madcones-inspect madcones-study madcones-flatten)
 target_compile_definitions(test_app PRIVATE
   MADCONES_APP="$<TARGET_FILE:madcones>"
   MADCONES_INSPECT="$<TARGET_FILE:madcones-inspect>"
+  MADCONES_FLATTEN="$<TARGET_FILE:madcones-flatten>"
   MADCONES_TESTS_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
   MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 catch_discover_tests(test_app PROPERTIES LABELS app)

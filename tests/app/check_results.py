@@ -55,6 +55,42 @@ def check_budget(f, n):
         check(len(final) <= b.attrs["bound"], "cone budget met")
 
 
+def check_flattening(f, n, m):
+    """/flattening: shapes, every corner's UV vertex belongs to that corner's mesh vertex, seam
+    sides of equal length, and the per-face log area recomputed from uv and the unit-area mesh."""
+    g = f["/flattening"]
+    for a in ["flipped", "seam_edges", "uv_vertices", "valid", "problem", "log_area_rms", "log_area_std", "log_area_max",
+              "qc_rms", "qc_mean", "qc_max", "seam_mismatch", "angle_error", "cone_angle_error", "seconds"]:
+        check(a in g.attrs, "flattening attribute " + a)
+    uv, wv, cu = g["uv"][...], g["uv_vertex"][...], g["corner_uv"][...]
+    tri = f["/mesh/triangles"][...]
+    check(uv.shape == (g.attrs["uv_vertices"], 2) and wv.shape == (len(uv),), "uv and uv_vertex shapes")
+    check(cu.shape == (m, 3) and cu.min() >= 0 and cu.max() < len(uv), "corner_uv shape and range")
+    check(np.array_equal(wv[cu], tri), "each corner's UV vertex belongs to its mesh vertex")
+    seams = g["seam_edges"][...]
+    check(seams.shape == (g.attrs["seam_edges"], 2), "seam_edges shape")
+    pos = f["/mesh/positions_unit_area"][...]
+    area = 0.5 * np.linalg.norm(np.cross(pos[tri[:, 1]] - pos[tri[:, 0]], pos[tri[:, 2]] - pos[tri[:, 0]]), axis=1)
+    q = uv[cu]
+    uv_area = 0.5 * ((q[:, 1, 0] - q[:, 0, 0]) * (q[:, 2, 1] - q[:, 0, 1]) - (q[:, 1, 1] - q[:, 0, 1]) * (q[:, 2, 0] - q[:, 0, 0]))
+    check(abs(np.abs(uv_area).sum() - area.sum()) <= 1e-9, "layout area = unit-area mesh's")
+    check(int(np.sum(uv_area <= 0)) == g.attrs["flipped"], "flipped count")
+    la = g["log_area_distortion"][...]
+    check(np.allclose(la, np.log(np.abs(uv_area) / area), atol=1e-9), "log area distortion recomputed")
+    check(np.all(g["conformal_distortion"][...] >= 1 - 1e-9), "σ₁/σ₂ ≥ 1")
+    # Both sides of every seam edge: the same length in the layout (relative to the mean).
+    side = {}
+    for t in range(m):
+        for k in range(3):
+            a, b = tri[t, k], tri[t, (k + 1) % 3]
+            side.setdefault((min(a, b), max(a, b)), []).append(np.linalg.norm(uv[cu[t, k]] - uv[cu[t, (k + 1) % 3]]))
+    lengths = [side[(min(a, b), max(a, b))] for a, b in seams]
+    if lengths:
+        mean = np.mean([x for pair in lengths for x in pair])
+        check(all(len(p) == 2 for p in lengths), "every seam edge has two sides")
+        check(max(abs(p[0] - p[1]) for p in lengths) <= 1e-9 * mean, "seam sides of equal length")
+
+
 def main(h5_path, xdmf_path):
     f = h5py.File(h5_path, "r")
     for a in ["format", "format_version", "madcones_version", "git_hash", "command_line", "input_path",
@@ -127,6 +163,8 @@ def main(h5_path, xdmf_path):
 
     if "/budget" in f:
         check_budget(f, n)
+    if "/flattening" in f:
+        check_flattening(f, n, m)
 
     # XDMF: every HDF DataItem names an existing dataset with the stated dimensions.
     text = open(xdmf_path).read()

@@ -3,7 +3,8 @@
 
     cli_options_documented.py APPS_DIR [MESHES_DIR] [SOURCE_DIR]
 
-Parses the --help output of madcones, madcones-inspect, madcones-render, madcones-study, each
+Parses the --help output of madcones, madcones-inspect, madcones-render, madcones-flatten,
+madcones-render-uv, madcones-study, each
 madcones-study subcommand (listed under "Subcommands:") and madcones-study-plot, collects every
 long option (`--name`) and checks that it appears in doc/cli.md (madcones, inspect, render) or
 in doc/study.md or doc/cli.md (study and study-plot) as `--name` not followed by more of a
@@ -79,7 +80,8 @@ def main():
         os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", ".."))
     cli_md = os.path.join(source_dir, "doc", "cli.md")
     study_md = os.path.join(source_dir, "doc", "study.md")
-    programs = [(["madcones"], [cli_md]), (["madcones-inspect"], [cli_md]), (["madcones-render"], [cli_md])]
+    programs = [(["madcones"], [cli_md]), (["madcones-inspect"], [cli_md]), (["madcones-render"], [cli_md]),
+                (["madcones-flatten"], [cli_md]), (["madcones-render-uv"], [cli_md])]
     study = help_text(apps_dir, ["madcones-study"])
     subs = subcommands_of(study)
     if not subs:

@@ -7,7 +7,7 @@ Commands are taken from README.md, doc/*.md and doc/tutorials/*.md (indented 4-s
 lines and lines inside ``` fences; a `$ ` prompt and any path prefix of the program such as
 `build/apps/` are allowed, a trailing backslash continues the command on the next line) and
 from the "Examples:" footers of the --help output of madcones, madcones-inspect,
-madcones-study and each madcones-study subcommand.
+madcones-flatten, madcones-study and each madcones-study subcommand.
 
 A command is run when it
   * names a libcgal-demo mesh (a file name that exists in MESHES_DIR, bare or with any path
@@ -42,9 +42,11 @@ import tempfile
 import time
 from concurrent.futures import ThreadPoolExecutor
 
-PROGRAMS = ("madcones", "madcones-inspect", "madcones-render", "madcones-study", "madcones-study-plot")
+PROGRAMS = ("madcones", "madcones-inspect", "madcones-render", "madcones-render-uv", "madcones-flatten", "madcones-study",
+            "madcones-study-plot")
 # A command line: optional `$ ` prompt, optional path prefix, one of the programs, then a blank or the end.
-COMMAND_RE = re.compile(r"^(?:\$\s+)?([^\s$#]*/)?(madcones(?:-inspect|-render|-study-plot|-study)?)(?=\s|$)")
+COMMAND_RE = re.compile(
+    r"^(?:\$\s+)?([^\s$#]*/)?(madcones(?:-inspect|-render-uv|-render|-flatten|-study-plot|-study)?)(?=\s|$)")
 # The only path prefix a doc may put before a program: the build directory scripts/setup.sh makes.
 BUILD_PREFIXES = ("", "build/apps/")
 MESH_EXTENSIONS = (".obj", ".off", ".ply", ".stl", ".msh")
@@ -52,7 +54,7 @@ OPERATORS = {"&&", "||", ";", "|", "(", ")", ">", ">>", "<", "&", "2>", "2>&1"}
 EXPECTED_STATUS_RE = re.compile(r"#.*?\bexit(?:s)?(?:\s+(?:status|code))?(?:\s+with)?\s+(\d+)", re.IGNORECASE)
 # Help footers whose examples are run, as argument lists of the program; then every subcommand
 # that `madcones-study --help` lists under "Subcommands:".
-FOOTERS = [["madcones"], ["madcones-inspect"], ["madcones-study"]]
+FOOTERS = [["madcones"], ["madcones-inspect"], ["madcones-flatten"], ["madcones-study"]]
 
 # Commands that are known to take longer than the timeout (60 s): skipped and reported unless
 # --run-slow. Only a command measured to exceed 60 s on this project's 2-core machine belongs

@@ -48,19 +48,22 @@ TEST_CASE("main job writes every result file and a JSON summary", "[app]") {
     const Run r = run(mesh("lion-head.off") + " --output " + prefix + " --json -q");
     INFO(r.err);
     REQUIRE(r.status == 0);
-    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt", ".mesh.png", ".convergence.png"})
+    for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt", ".uv.obj", ".mesh.png", ".convergence.png", ".uv.png",
+                            ".checker.png"})
         CHECK(fs::exists(prefix + ext));
     // No temporaries left beside the results.
     int files = 0;
     for (const auto& e : fs::directory_iterator(dir)) files += e.is_regular_file();
-    CHECK(files == 6);
+    CHECK(files == 9);
     // Last line of stdout is one JSON object with the documented keys.
     const auto& last = r.out;  // with --json, stdout is the JSON document alone
     for (const char* key : {"vertices", "faces", "variant", "lambda", "objective", "energy", "abs_angle_sum_over_pi", "cones",
                             "duality_gap", "kkt_residual", "linear_solves", "inexact_gammas", "seconds", "cones_final", "energy_final",
-                            "abs_angle_sum_final_over_pi"})
+                            "abs_angle_sum_final_over_pi", "uv_valid", "uv_flipped", "uv_log_area_rms", "uv_log_area_std",
+                            "uv_log_area_max", "uv_qc_mean", "uv_qc_max", "uv_seam_edges", "uv_seconds"})
         CHECK(last.find(std::string("\"") + key + "\":") != std::string::npos);
     CHECK(last.find("\"variant\": \"dirichlet\"") != std::string::npos);
+    CHECK(last.find("\"uv_valid\": true") != std::string::npos);  // lion-head's default cones flatten without a flip
     // h5py reads every documented dataset; the XDMF names existing datasets with the right shapes.
     const std::string check = "/usr/bin/python3 " MADCONES_TESTS_DIR "/check_results.py " + prefix + ".h5 " + prefix + ".xdmf";
     CHECK(std::system(check.c_str()) == 0);

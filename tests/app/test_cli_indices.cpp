@@ -90,7 +90,7 @@ TEST_CASE("cone indices refer to the input file after unreferenced vertices are 
     // bull.off: read without any repair (cow.off has a duplicate that cannot be merged).
     const Soup bull = read_plain_off(mesh("bull.off"));
     const fs::path dir = madcones::test::fresh_directory("madcones_cli_indices");
-    const Run plain = run(mesh("bull.off") + " --json -q");
+    const Run plain = run(mesh("bull.off") + " --json -q --no-flatten");  // only the cone indices matter here
     REQUIRE(plain.status == 0);
     REQUIRE(plain.err.empty());
     const auto reference = final_cones(plain.out);

@@ -11,6 +11,7 @@
 
 #include "../problems_cones/cgal_mesh.hpp"
 #include "problems/flattening/cone_layout.hpp"
+#include "problems/flattening/scale_factor.hpp"
 
 using namespace madcones;
 

@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include "problems/cones/results_file_parts.hpp"
+#include "problems/flattening/flattening_file.hpp"
 
 namespace madcones::problems {
 
@@ -83,6 +84,23 @@ void write_component_results_h5(const std::filesystem::path& path, const Combine
         const std::string p = "/fields/" + fields.front()[j].name;
         f.write_dataset(p, whole);
         f.set_attribute(p, "description", fields.front()[j].description + " (each component's own solve)");
+    }
+
+    // /flattening: the per-face distortions of every component's layout, over /mesh.
+    bool all_flattened = true;
+    for (const auto& part : c.components) all_flattened &= part.content.flattening != nullptr && !part.triangle_in_mesh.empty();
+    if (all_flattened) {
+        for (const auto& [name, pick] : {std::pair{kLogAreaDistortion, &Flattening::log_area},
+                                         std::pair{kConformalDistortion, &Flattening::conformal}}) {
+            fem::Vector whole = fem::Vector::Constant(c.mesh.num_triangles(), std::nan(""));
+            for (const auto& part : c.components) {
+                const fem::Vector& values = part.content.flattening->*pick;
+                for (size_t t = 0; t < part.triangle_in_mesh.size(); ++t)
+                    whole[part.triangle_in_mesh[t]] = values[static_cast<Eigen::Index>(t)];
+            }
+            f.write_dataset(name, whole);
+            f.set_attribute(name, "description", "per face of /mesh, from each component's layout (/components/<k>/flattening)");
+        }
     }
 
     // /cones: every component's cones in the numbering of /mesh, with a component column.

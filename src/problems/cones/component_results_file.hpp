@@ -5,7 +5,9 @@
 // /cones (with a component column), /energies and /certificate (sums), /history (the
 // components' histories in turn), /timings; plus /components/summary, one row per
 // component, and /components/<k>: exactly the file a single surface would get for
-// component k, in its own numbering (vertex_in_mesh maps it to /mesh).
+// component k, in its own numbering (vertex_in_mesh maps it to /mesh). With a flattening of
+// every component, /flattening at the root holds the per-face distortions over /mesh (for
+// the XDMF view); each component's layout is in /components/<k>/flattening.
 #include <filesystem>
 #include <vector>
 
@@ -16,6 +18,7 @@ namespace madcones::problems {
 struct ComponentResults {
     ResultsFileContent content;       // the component alone, as a single surface's file
     std::vector<int> vertex_in_mesh;  // its vertex v is vertex vertex_in_mesh[v] of the combined /mesh
+    std::vector<int> triangle_in_mesh = {};  // likewise for triangles (needed with a flattening)
 };
 
 struct CombinedResultsContent {

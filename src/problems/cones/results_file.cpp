@@ -8,6 +8,7 @@
 #include "io/xdmf_writer.hpp"
 #include "problems/cones/cone_budget_file.hpp"
 #include "problems/cones/results_file_parts.hpp"
+#include "problems/flattening/flattening_file.hpp"
 
 namespace madcones::problems {
 
@@ -213,12 +214,17 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     f.set_attribute("/timings", "backend", r.solve.backend);
     for (const auto& [name, v] : r.solve.backend_counters) f.set_attribute("/timings", "backend_" + name, v);
     if (c.budget) write_budget_group(f, *c.budget);
+    if (c.flattening) write_flattening_group(f, *c.flattening, c.topology);
     f.close();
 }
 
-void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int n, int m) {
+void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int n, int m, bool with_flattening) {
     std::vector<io::XdmfField> fields;
     for (const auto& nf : kFields) fields.push_back({nf.name, std::string("/fields/") + nf.name});
+    if (with_flattening) {
+        fields.push_back({"uv_log_area_distortion", kLogAreaDistortion, io::XdmfCenter::Cell});
+        fields.push_back({"uv_conformal_distortion", kConformalDistortion, io::XdmfCenter::Cell});
+    }
     io::write_xdmf(path, h5_name, io::XdmfMesh{"/mesh/positions", "/mesh/triangles", n, m}, fields);
 }
 

@@ -11,6 +11,7 @@
 
 namespace madcones::problems {
 struct BudgetResult;
+struct Flattening;
 }
 
 namespace madcones::problems {
@@ -43,12 +44,14 @@ struct ResultsFileContent {
     // (after any repair on reading); /mesh/file_vertex and the cone tables' file_vertex
     // column translate them to the file.
     std::vector<int> file_vertex = {};
+    const Flattening* flattening = nullptr;  // the layout of the final cones: written as /flattening
 };
 
 void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& content);
 // `h5_name` is the results file's name as seen from the XDMF file's directory.
+// `with_flattening`: the file has /flattening's per-face distortions, shown as cell fields.
 void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int num_vertices,
-                        int num_triangles);
+                        int num_triangles, bool with_flattening = false);
 
 // Hex FNV-1a 64-bit hash of a file's bytes (provenance: "did this run use that file?";
 // not a cryptographic digest).

@@ -7,7 +7,6 @@
 #include <stdexcept>
 #include <unordered_map>
 
-#include "control/state_operator.hpp"
 #include "fem/partition.hpp"
 
 namespace madcones::problems {
@@ -22,14 +21,6 @@ double signed_area(const Eigen::MatrixX2d& uv, int a, int b, int c) {
 }
 
 }  // namespace
-
-fem::Vector closed_surface_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& phi) {
-    const int n = geometry.mesh().num_vertices();
-    const control::StateOperator op(geometry.cotan_laplacian(), fem::Vector::Ones(n));
-    fem::Vector u = op.solve(phi - geometry.angle_defect());
-    u.array() -= u.mean();
-    return u;
-}
 
 ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones) {
     const fem::SurfaceMesh& mesh = geometry.mesh();

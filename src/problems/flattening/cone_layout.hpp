@@ -29,9 +29,6 @@ struct ConeLayout {
 // manifold, or a closed genus-0 surface with fewer than two cones).
 ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones);
 
-// u of a closed surface with cone curvatures φ (Σφ = 2πχ): L u = φ − Ω, mean zero.
-fem::Vector closed_surface_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& phi);
-
 // Measured on a layout: angle sums per vertex (over its wedges), per face log area ratio
 // log(A_uv / A_mesh) and the largest difference between the two sides of a seam, relative to
 // the mean seam edge length (relative to each edge's own length it would measure round-off

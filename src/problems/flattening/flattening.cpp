@@ -1,0 +1,115 @@
+#include "problems/flattening/flattening.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+
+namespace madcones::problems {
+
+namespace {
+
+// Singular values σ₁ ≥ σ₂ of the linear map taking triangle t of the mesh to its UV image,
+// as (σ₁σ₂ signed by orientation, σ₁/σ₂). With J = [[a, b], [c, d]] in an orthonormal frame
+// of the triangle's plane, σ₁,₂ = |q ± r| with q = ½|(a + d, c − b)|, r = ½|(a − d, c + b)|.
+std::pair<double, double> stretch(const fem::SurfaceMesh& mesh, const Eigen::MatrixX2d& uv, int t, const int w[3]) {
+    const Eigen::Vector3d p0 = mesh.positions.row(mesh.triangles(t, 0)), p1 = mesh.positions.row(mesh.triangles(t, 1)),
+                          p2 = mesh.positions.row(mesh.triangles(t, 2));
+    const Eigen::Vector3d e1 = p1 - p0, e2 = p2 - p0;
+    const double l1 = e1.norm();
+    // Triangle in its own frame: (l1, 0) and (bx, by), by > 0.
+    const double bx = e2.dot(e1) / l1, by = e1.cross(e2).norm() / l1;
+    const Eigen::Vector2d q1 = uv.row(w[1]) - uv.row(w[0]), q2 = uv.row(w[2]) - uv.row(w[0]);
+    // J maps (l1, 0) → q1 and (bx, by) → q2.
+    const Eigen::Vector2d col0 = q1 / l1, col1 = (q2 - bx * col0) / by;
+    const double a = col0.x(), b = col1.x(), c = col0.y(), d = col1.y();
+    const double q = 0.5 * std::hypot(a + d, c - b), r = 0.5 * std::hypot(a - d, c + b);
+    const double det = a * d - b * c;
+    const double ratio = std::abs(q - r) > 0 ? (q + r) / std::abs(q - r) : std::numeric_limits<double>::infinity();
+    return {det, ratio};
+}
+
+}  // namespace
+
+Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vector& log_scale, const std::vector<Cone>& cones) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const fem::Topology& topology = geometry.topology();
+    std::vector<int> cone_vertices;
+    for (const auto& c : cones) cone_vertices.push_back(c.vertex);
+    Flattening out;
+    out.layout = layout_with_scale_factor(geometry, log_scale, cone_vertices);
+
+    // Scale to the mesh's area: the layout then measures distortion against the mesh as is
+    // (unit area for the cone problem's mesh), whatever constant u carries.
+    const auto& wedge = out.layout.cut.corner_wedge;
+    const int f = mesh.num_triangles();
+    double uv_area = 0;
+    for (int t = 0; t < f; ++t) {
+        const Eigen::Vector2d p = out.layout.uv.row(wedge[3 * t + 1]) - out.layout.uv.row(wedge[3 * t]);
+        const Eigen::Vector2d q = out.layout.uv.row(wedge[3 * t + 2]) - out.layout.uv.row(wedge[3 * t]);
+        uv_area += 0.5 * std::abs(p.x() * q.y() - p.y() * q.x());
+    }
+    if (uv_area > 0) out.layout.uv *= std::sqrt(geometry.total_area() / uv_area);
+    // In the first quadrant, touching both axes, as texture coordinates usually are.
+    const Eigen::RowVector2d corner = out.layout.uv.colwise().minCoeff();
+    out.layout.uv.rowwise() -= corner;
+
+    const LayoutQuality quality = measure_layout(geometry, out.layout);
+    FlatteningStats& s = out.stats;
+    s.flipped = quality.flipped;
+    s.seam_mismatch = quality.seam_mismatch;
+    s.closing_correction = out.layout.closing_correction;
+    s.wedges = out.layout.cut.num_wedges();
+    s.seam_edges = out.layout.cut.num_cut_edges;
+
+    out.log_area.resize(f);
+    out.conformal.resize(f);
+    const fem::Vector& area = geometry.triangle_areas();
+    const double total = geometry.total_area();
+    double mean = 0, sq = 0, qc_sq = 0;
+    for (int t = 0; t < f; ++t) {
+        const int w[3] = {wedge[3 * t], wedge[3 * t + 1], wedge[3 * t + 2]};
+        const auto [det, ratio] = stretch(mesh, out.layout.uv, t, w);
+        out.log_area[t] = std::log(std::abs(det));
+        out.conformal[t] = ratio;
+        const double a = area[t] / total;
+        mean += a * out.log_area[t];
+        sq += a * out.log_area[t] * out.log_area[t];
+        s.log_area_max = std::max(s.log_area_max, std::abs(out.log_area[t]));
+        s.qc_mean += a * ratio;
+        qc_sq += a * ratio * ratio;
+        s.qc_max = std::max(s.qc_max, ratio);
+    }
+    s.log_area_rms = std::sqrt(sq);
+    s.log_area_std = std::sqrt(std::max(0.0, sq - mean * mean));
+    s.qc_rms = std::sqrt(qc_sq);
+
+    fem::Vector target = fem::Vector::Constant(mesh.num_vertices(), 2 * std::numbers::pi);
+    std::vector<char> is_cone(mesh.num_vertices(), 0);
+    for (const auto& c : cones) {
+        target[c.vertex] -= c.angle;
+        is_cone[c.vertex] = 1;
+    }
+    for (int v = 0; v < mesh.num_vertices(); ++v) {
+        if (topology.is_boundary_vertex(v)) continue;  // the boundary's angles are free (its curve)
+        const double e = std::abs(quality.angle_sum[v] - target[v]);
+        s.angle_error = std::max(s.angle_error, e);
+        if (is_cone[v]) s.cone_angle_error = std::max(s.cone_angle_error, e);
+    }
+    s.valid = s.flipped == 0 && s.angle_error <= kMaxAngleError;
+    if (!s.valid) {
+        char buf[160];
+        if (s.flipped > 0)
+            std::snprintf(buf, sizeof buf, "%d of %d triangles flipped in the layout (worst angle-sum error %.2g rad)", s.flipped, f,
+                          s.angle_error);
+        else
+            std::snprintf(buf, sizeof buf, "angle sums off by up to %.2g rad (more than %g)", s.angle_error, kMaxAngleError);
+        s.problem = buf;
+    }
+    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace madcones::problems
