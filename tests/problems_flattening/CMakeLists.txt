@@ -1,4 +1,4 @@
-add_executable(test_problems_flattening test_cone_layout.cpp)
+add_executable(test_problems_flattening test_cone_layout.cpp test_flattening.cpp)
 target_link_libraries(test_problems_flattening PRIVATE problems io test_main)
 target_compile_definitions(test_problems_flattening PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 catch_discover_tests(test_problems_flattening PROPERTIES LABELS flattening)

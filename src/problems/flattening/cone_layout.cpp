@@ -8,6 +8,7 @@
 #include <unordered_map>
 
 #include "fem/partition.hpp"
+#include "problems/flattening/discrete_conformal.hpp"
 
 namespace madcones::problems {
 
@@ -126,6 +127,62 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
             out.uv.col(d) = partition.assemble(xi, xb);
         }
     }
+    return out;
+}
+
+ConeLayout layout_in_metric(const fem::MeshGeometry& geometry, fem::CutGraph cut, const fem::Vector& edge_length) {
+    const fem::Topology& topology = geometry.topology();
+    const int f = topology.num_triangles();
+    ConeLayout out;
+    out.cut = std::move(cut);
+    const auto& wedge = out.cut.corner_wedge;
+    const int nw = out.cut.num_wedges();
+    out.uv = Eigen::MatrixX2d::Zero(nw, 2);
+    std::vector<char> placed(nw, 0), visited(f, 0);
+    auto length = [&](int t, int c) { return edge_length[topology.triangle_edge(t, c)]; };  // opposite corner c
+    // The third corner x of triangle t, left of the directed edge p → q (corners c+1, c+2).
+    auto place_third = [&](int t, int c) {
+        const int p = (c + 1) % 3, q = (c + 2) % 3;
+        double angle[3];
+        triangle_angles(length(t, 0), length(t, 1), length(t, 2), angle);
+        const Eigen::Vector2d P = out.uv.row(wedge[3 * t + p]), Q = out.uv.row(wedge[3 * t + q]);
+        const Eigen::Vector2d along = (Q - P).normalized();
+        const double a = angle[p];
+        const Eigen::Vector2d dir(std::cos(a) * along.x() - std::sin(a) * along.y(), std::sin(a) * along.x() + std::cos(a) * along.y());
+        out.uv.row(wedge[3 * t + c]) = P + length(t, q) * dir;  // |px| is the side opposite q
+        placed[wedge[3 * t + c]] = 1;
+    };
+    std::vector<int> queue;
+    queue.reserve(f);
+    for (int start = 0; start < f; ++start) {  // one start: the disc is connected
+        if (visited[start]) continue;
+        out.uv.row(wedge[3 * start]) = Eigen::Vector2d::Zero();
+        out.uv.row(wedge[3 * start + 1]) = Eigen::Vector2d(length(start, 2), 0);
+        placed[wedge[3 * start]] = placed[wedge[3 * start + 1]] = 1;
+        place_third(start, 2);
+        visited[start] = 1;
+        queue.push_back(start);
+        for (size_t head = queue.size() - 1; head < queue.size(); ++head) {
+            const int t = queue[head];
+            for (int c = 0; c < 3; ++c) {
+                const int e = topology.triangle_edge(t, c);
+                const auto& across = topology.edge_triangles(e);
+                if (across.size() != 2 || out.cut.cut[e]) continue;
+                const int s = across[0] == t ? across[1] : across[0];
+                if (visited[s]) continue;
+                visited[s] = 1;
+                for (int k = 0; k < 3; ++k)
+                    if (topology.triangle_edge(s, k) == e && !placed[wedge[3 * s + k]]) place_third(s, k);
+                queue.push_back(s);
+            }
+        }
+    }
+    fem::SurfaceMesh disc;
+    disc.positions = Eigen::MatrixX3d::Zero(nw, 3);
+    disc.triangles = out.cut.cut_triangles();
+    const fem::Topology disc_topology(disc.triangles, nw);
+    if (disc_topology.boundary_loops().size() != 1) throw std::logic_error("cone layout: the cut mesh is not a disc");
+    out.boundary_wedges = disc_topology.boundary_loops().front();
     return out;
 }
 

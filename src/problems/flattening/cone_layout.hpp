@@ -29,6 +29,13 @@ struct ConeLayout {
 // manifold, or a closed genus-0 surface with fewer than two cones).
 ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones);
 
+// The layout of `cut`'s disc in a flat metric given by its edge lengths (one per edge of the
+// Topology, e.g. discrete_conformal.hpp's): triangles unfolded one by one across the uncut
+// edges, breadth first from triangle 0. Where the metric is flat (angle sums 2π at every
+// interior vertex of the disc) the placements agree, and every non-degenerate triangle comes
+// out with positive area: no flip.
+ConeLayout layout_in_metric(const fem::MeshGeometry& geometry, fem::CutGraph cut, const fem::Vector& edge_length);
+
 // Measured on a layout: angle sums per vertex (over its wedges), per face log area ratio
 // log(A_uv / A_mesh) and the largest difference between the two sides of a seam, relative to
 // the mean seam edge length (relative to each edge's own length it would measure round-off

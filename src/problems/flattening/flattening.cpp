@@ -6,6 +6,8 @@
 #include <limits>
 #include <numbers>
 
+#include "problems/flattening/discrete_conformal.hpp"
+
 namespace madcones::problems {
 
 namespace {
@@ -30,16 +32,12 @@ std::pair<double, double> stretch(const fem::SurfaceMesh& mesh, const Eigen::Mat
     return {det, ratio};
 }
 
-}  // namespace
-
-Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vector& log_scale, const std::vector<Cone>& cones) {
-    const auto t0 = std::chrono::steady_clock::now();
+// Scales `layout` to the mesh's area and measures it.
+Flattening measured(const fem::MeshGeometry& geometry, const std::vector<Cone>& cones, ConeLayout layout) {
     const fem::SurfaceMesh& mesh = geometry.mesh();
     const fem::Topology& topology = geometry.topology();
-    std::vector<int> cone_vertices;
-    for (const auto& c : cones) cone_vertices.push_back(c.vertex);
     Flattening out;
-    out.layout = layout_with_scale_factor(geometry, log_scale, cone_vertices);
+    out.layout = std::move(layout);
 
     // Scale to the mesh's area: the layout then measures distortion against the mesh as is
     // (unit area for the cone problem's mesh), whatever constant u carries.
@@ -108,7 +106,37 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
             std::snprintf(buf, sizeof buf, "angle sums off by up to %.2g rad (more than %g)", s.angle_error, kMaxAngleError);
         s.problem = buf;
     }
-    s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
+}
+
+}  // namespace
+
+Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vector& log_scale, const std::vector<Cone>& cones) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::vector<int> cone_vertices;
+    for (const auto& c : cones) cone_vertices.push_back(c.vertex);
+    Flattening out = measured(geometry, cones, layout_with_scale_factor(geometry, log_scale, cone_vertices));
+    out.stats.method = "harmonic";
+    if (!out.stats.valid) {
+        // The harmonic extension folds (near strong cones, or between boundary loops): lay
+        // the disc out in the exact discretely conformal metric instead, where no
+        // non-degenerate triangle can flip. Same cut, same boundary values of u.
+        const fem::Topology& topology = geometry.topology();
+        const int n = geometry.mesh().num_vertices();
+        fem::Vector target = fem::Vector::Constant(n, 2 * std::numbers::pi);
+        for (const auto& c : cones) target[c.vertex] -= c.angle;
+        std::vector<char> fixed(n, 0);
+        for (int v = 0; v < n; ++v) fixed[v] = topology.is_boundary_vertex(v);
+        const DiscreteConformalResult metric = discrete_conformal_metric(geometry, log_scale, target, fixed);
+        Flattening exact = measured(geometry, cones, layout_in_metric(geometry, out.layout.cut, metric.edge_length));
+        exact.stats.method = "discrete conformal";
+        exact.stats.newton_iterations = metric.iterations;
+        exact.stats.degenerate = metric.degenerate;
+        if (!metric.converged && exact.stats.problem.empty()) exact.stats.problem = "the discrete conformal metric did not converge";
+        exact.stats.valid = exact.stats.valid && metric.converged;
+        if (exact.stats.valid || exact.stats.flipped < out.stats.flipped) out = std::move(exact);
+    }
+    out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;
 }
 

@@ -37,6 +37,9 @@ void write_flattening_group(io::Hdf5File& f, const Flattening& fl, const fem::To
     f.set_attribute("/flattening", "uv_vertices", static_cast<std::int64_t>(s.wedges));
     f.set_attribute("/flattening", "valid", static_cast<std::int64_t>(s.valid));
     f.set_attribute("/flattening", "problem", s.problem);
+    f.set_attribute("/flattening", "method", s.method);
+    f.set_attribute("/flattening", "newton_iterations", static_cast<std::int64_t>(s.newton_iterations));
+    f.set_attribute("/flattening", "degenerate", static_cast<std::int64_t>(s.degenerate));
     f.set_attribute("/flattening", "description",
                     "the UV layout of the final cones (doc/flattening.md); valid = 1: no flipped triangle and angle sums "
                     "within 1e-6 of 2π − φ");
