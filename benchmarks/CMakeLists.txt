@@ -10,3 +10,6 @@ target_compile_definitions(bench_backends PRIVATE MADCONES_SOURCE_DIR="${PROJECT
                                                   MADCONES_CGAL_MESHES_DIR="${MADCONES_CGAL_MESHES}")
 add_executable(bench_block_solve bench_block_solve.cpp)
 target_link_libraries(bench_block_solve PRIVATE control io fem)
+add_executable(bench_flattening bench_flattening.cpp)
+target_include_directories(bench_flattening PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(bench_flattening PRIVATE problems control io fem)

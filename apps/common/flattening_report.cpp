@@ -47,6 +47,7 @@ void add_flattening_keys(JsonObject& j, const FlatteningOutcome& f) {
         .add("uv_angle_error", s.angle_error)
         .add("uv_cone_angle_error", s.cone_angle_error)
         .add("uv_method", s.method)
+        .add("uv_untangled", s.untangled)
         .add("uv_newton_iterations", s.newton_iterations)
         .add("uv_degenerate", s.degenerate)
         .add("uv_seconds", s.seconds);

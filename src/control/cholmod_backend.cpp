@@ -1,4 +1,5 @@
 #include "control/cholmod_backend.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <stdexcept>
 
@@ -7,6 +8,7 @@ namespace madcones::control {
 void CholmodBackend::setup(const ControlProblem& problem) {
     reduced_ = std::make_unique<ReducedSystem>(problem);
     solves_ = 0;
+    quiet_cholmod(cholesky_);
     cholesky_.analyzePattern(reduced_->pattern());
     if (cholesky_.info() != Eigen::Success) throw std::runtime_error("cholmod: symbolic analysis failed");
 }

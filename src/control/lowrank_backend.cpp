@@ -1,4 +1,5 @@
 #include "control/lowrank_backend.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -123,6 +124,7 @@ void LowRankBackend::compute_columns(const std::vector<int>& indices) {
 
 void LowRankBackend::analyse_K() {
     if (k_analysed_) return;
+    quiet_cholmod(k_factor_);
     k_factor_.analyzePattern(reduced_->pattern());
     if (k_factor_.info() != Eigen::Success) throw std::runtime_error("lowrank backend: symbolic analysis of K failed");
     k_factor_flops_ = k_factor_.cholmod().fl;

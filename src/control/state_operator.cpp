@@ -1,4 +1,5 @@
 #include "control/state_operator.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -22,6 +23,7 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
     symmetric_ = (G - SparseMatrix(G.transpose())).cwiseAbs().sum() <= 1e-12 * G.cwiseAbs().sum();
     if (symmetric_) {
         cholesky_ = std::make_unique<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>>();
+        quiet_cholmod(*cholesky_);
         if (G.rows() >= kNestedDissectionRows) {
             // Nested dissection for large meshes: the factor's nonzeros, which every solve pays,
             // fall by a quarter at 150k vertices (bunny00 refined once: 6.7e6 → 5.0e6) and more

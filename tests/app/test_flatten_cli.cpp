@@ -162,6 +162,22 @@ TEST_CASE("madcones --output writes the flattening as an OBJ that OpenMesh reads
     }
 }
 
+TEST_CASE("an invalid flattening is reported, written, and leaves stdout one JSON document", "[app][flattening]") {
+    // bull.off's default cones shrink its legs by e^-20: the harmonic layout folds there and
+    // the exact discrete conformal metric degenerates (its Cholesky fails on the way, which
+    // CHOLMOD would announce on stdout if it were let).
+    const fs::path dir = madcones::test::fresh_directory("madcones_flatten_invalid");
+    const std::string prefix = (dir / "bull").string();
+    const Run r = madcones_run(mesh("bull.off") + " --json -q --no-pictures --output " + prefix);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.front() == '{');
+    CHECK(r.out.find('\n') == r.out.size() - 1);  // one line: the document alone
+    CHECK(r.out.find("\"uv_valid\": false") != std::string::npos);
+    CHECK(json_number(r.out, "uv_flipped") > 0);
+    CHECK(r.err.find("the flattening is not valid") != std::string::npos);
+    CHECK(fs::exists(prefix + ".uv.obj"));
+}
+
 TEST_CASE("madcones-flatten gives madcones' own layout from its cone file", "[app][flattening]") {
     const fs::path dir = madcones::test::fresh_directory("madcones_flatten_same");
     for (const char* name : {"cow.off", "lion-head.off", "eight.off"}) {

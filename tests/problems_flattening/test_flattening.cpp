@@ -13,7 +13,9 @@
 #include "io/gmsh_shapes.hpp"
 #include "problems/cones/cone_solver.hpp"
 #include "problems/cones/variant_factory.hpp"
+#include "problems/flattening/discrete_conformal.hpp"
 #include "problems/flattening/flattening.hpp"
+#include "problems/flattening/untangle.hpp"
 
 using namespace madcones;
 
@@ -172,4 +174,66 @@ TEST_CASE("a Gmsh sphere with one free cone bounded below 2π flattens without a
     INFO(solved.result.final_configuration().cones.size() << " cones");
     REQUIRE(solved.result.final_configuration().cones.size() >= 2);
     check_valid(solved);
+}
+
+TEST_CASE("the exact discrete conformal metric: angle sums to round-off, unfolded without a flip", "[flattening]") {
+    // lion-head with its default cone (isometric boundary) and knot1 without cones (a flat torus).
+    for (const char* name : {"lion-head.off", "knot1.off"}) {
+        INFO(name);
+        const Solved s = solve_and_flatten(test::load_cgal(name), "auto");
+        const auto& g = *s.mesh->geometry;
+        const auto& fin = s.result.final_configuration();
+        const int n = s.mesh->mesh.num_vertices();
+        fem::Vector target = fem::Vector::Constant(n, 2 * pi);
+        for (const auto& c : fin.cones) target[c.vertex] -= c.angle;
+        std::vector<char> fixed(n, 0);
+        for (int v = 0; v < n; ++v) fixed[v] = s.mesh->topology->is_boundary_vertex(v);
+        const auto metric = problems::discrete_conformal_metric(g, fin.fields.log_scale, target, fixed);
+        CHECK(metric.converged);
+        CHECK(metric.iterations <= 20);
+        CHECK(metric.angle_error <= 1e-11);
+        CHECK(metric.degenerate == 0);
+        for (int v = 0; v < n; ++v)
+            if (fixed[v]) CHECK(metric.u[v] == fin.fields.log_scale[v]);  // the boundary keeps its lengths
+        const auto layout = problems::layout_in_metric(g, s.flattening.layout.cut, metric.edge_length);
+        const auto quality = problems::measure_layout(g, layout);
+        CHECK(quality.flipped == 0);
+        CHECK(quality.seam_mismatch <= 1e-9);
+        for (int v = 0; v < n; ++v)
+            if (!fixed[v]) CHECK(std::abs(quality.angle_sum[v] - target[v]) <= 1e-8);
+        // Every edge of the layout has the metric's length (unfolding is exact; relative to the
+        // mean edge, as near lion-head's strong cone edges are 1e-6 of it).
+        const auto& top = *s.mesh->topology;
+        const double mean = metric.edge_length.mean();
+        double worst = 0;
+        for (int t = 0; t < top.num_triangles(); ++t)
+            for (int c = 0; c < 3; ++c) {
+                const int a = layout.cut.corner_wedge[3 * t + (c + 1) % 3], b = layout.cut.corner_wedge[3 * t + (c + 2) % 3];
+                const double l = metric.edge_length[top.triangle_edge(t, c)];
+                worst = std::max(worst, std::abs((layout.uv.row(a) - layout.uv.row(b)).norm() - l) / mean);
+            }
+        CHECK(worst <= 1e-8);  // round-off accumulated over ≈ 100 unfolding steps
+    }
+}
+
+TEST_CASE("the local repair lowers the flips of a folded layout and leaves its boundary alone", "[flattening]") {
+    // cow.off's default cones fold the harmonic layout in the legs (doc/flattening.md §5).
+    auto m = test::load_cgal("cow.off");
+    auto problem = problems::make_cone_problem("auto", *m->geometry, {});
+    control::CholmodBackend backend;
+    const auto r = problems::solve_cones(*problem, backend);
+    const auto& fin = r.final_configuration();
+    std::vector<int> cone_vertices;
+    for (const auto& c : fin.cones) cone_vertices.push_back(c.vertex);
+    problems::ConeLayout layout = problems::layout_with_scale_factor(*m->geometry, fin.fields.log_scale, cone_vertices);
+    const problems::ConeLayout before = layout;
+    const auto report = problems::untangle_flips(*m->geometry, fin.fields.log_scale, layout);
+    REQUIRE(report.flipped_before > 0);
+    CHECK(report.flipped_after < report.flipped_before);
+    CHECK(problems::measure_layout(*m->geometry, layout).flipped == report.flipped_after);
+    for (int w : layout.boundary_wedges) CHECK(layout.uv.row(w) == before.uv.row(w));
+    int moved = 0;
+    for (int w = 0; w < layout.cut.num_wedges(); ++w) moved += layout.uv.row(w) != before.uv.row(w);
+    CHECK(moved == report.moved);
+    CHECK(moved < layout.cut.num_wedges() / 4);  // local
 }

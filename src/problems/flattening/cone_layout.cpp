@@ -1,4 +1,5 @@
 #include "problems/flattening/cone_layout.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
@@ -119,7 +120,9 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     const fem::VertexPartition partition(disc_topology);
     if (partition.num_interior() > 0) {
         const auto blocks = partition.blocks(disc_geometry.cotan_laplacian());
-        Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior(blocks.II);
+        Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior;
+        control::quiet_cholmod(interior);
+        interior.compute(blocks.II);
         if (interior.info() != Eigen::Success) throw std::runtime_error("cone layout: the cut mesh's Laplacian is not positive definite");
         for (int d = 0; d < 2; ++d) {
             const fem::Vector xb = partition.restrict_boundary(out.uv.col(d));

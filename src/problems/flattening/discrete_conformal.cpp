@@ -1,4 +1,5 @@
 #include "problems/flattening/discrete_conformal.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <algorithm>
@@ -83,6 +84,7 @@ DiscreteConformalResult discrete_conformal_metric(const fem::MeshGeometry& g, co
     Metric metric = evaluate(g, log_length, out.u);
     fem::Vector r = gradient(metric);
     Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> solver;
+    control::quiet_cholmod(solver);
     bool analysed = false;
     for (;;) {
         out.angle_error = nf ? r.cwiseAbs().maxCoeff() : 0.0;

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "problems/flattening/discrete_conformal.hpp"
+#include "problems/flattening/untangle.hpp"
 
 namespace madcones::problems {
 
@@ -117,6 +118,17 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
     for (const auto& c : cones) cone_vertices.push_back(c.vertex);
     Flattening out = measured(geometry, cones, layout_with_scale_factor(geometry, log_scale, cone_vertices));
     out.stats.method = "harmonic";
+    if (!out.stats.valid && out.stats.flipped > 0) {
+        // First the cheap local repair around the flips (untangle.hpp).
+        ConeLayout repaired = out.layout;
+        const UntangleReport r = untangle_flips(geometry, log_scale, repaired);
+        if (r.flipped_after < r.flipped_before) {
+            Flattening local = measured(geometry, cones, std::move(repaired));
+            local.stats.method = "harmonic, untangled";
+            local.stats.untangled = r.moved;
+            if (local.stats.valid || local.stats.flipped < out.stats.flipped) out = std::move(local);
+        }
+    }
     if (!out.stats.valid) {
         // The harmonic extension folds (near strong cones, or between boundary loops): lay
         // the disc out in the exact discretely conformal metric instead, where no
@@ -132,9 +144,19 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
         exact.stats.method = "discrete conformal";
         exact.stats.newton_iterations = metric.iterations;
         exact.stats.degenerate = metric.degenerate;
-        if (!metric.converged && exact.stats.problem.empty()) exact.stats.problem = "the discrete conformal metric did not converge";
-        exact.stats.valid = exact.stats.valid && metric.converged;
-        if (exact.stats.valid || exact.stats.flipped < out.stats.flipped) out = std::move(exact);
+        if (metric.converged && exact.stats.valid) {
+            out = std::move(exact);
+        } else {
+            // The exact metric degenerates (some triangle cannot keep positive angles with
+            // these cones on this mesh): keep the harmonic layout, whose distortion is
+            // measured honestly, and say that the exact one was tried.
+            out.stats.newton_iterations = metric.iterations;
+            out.stats.degenerate = metric.degenerate;
+            char buf[160];
+            std::snprintf(buf, sizeof buf, "; the exact discrete conformal metric leaves %d degenerate triangles%s", metric.degenerate,
+                          metric.converged ? "" : " (Newton stopped)");
+            out.stats.problem += buf;
+        }
     }
     out.stats.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     return out;

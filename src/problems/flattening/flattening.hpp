@@ -28,8 +28,10 @@ struct FlatteningStats {
     double cone_angle_error = 0;  // the same over the cones alone
     double closing_correction = 0;
     double seconds = 0;
-    std::string method;           // "harmonic" (boundary first, then harmonic x and y) or
+    std::string method;           // "harmonic" (boundary first, then harmonic x and y),
+                                  // "harmonic, untangled" (flips repaired locally) or
                                   // "discrete conformal" (where the harmonic one flipped)
+    int untangled = 0;            // UV vertices placed again by the local repair (untangle.hpp)
     int newton_iterations = 0;    // of the discrete conformal metric (0: not needed)
     int degenerate = 0;           // triangles the discrete conformal metric leaves degenerate
     bool valid = false;           // no flip and angle_error ≤ kMaxAngleError

@@ -38,6 +38,7 @@ void write_flattening_group(io::Hdf5File& f, const Flattening& fl, const fem::To
     f.set_attribute("/flattening", "valid", static_cast<std::int64_t>(s.valid));
     f.set_attribute("/flattening", "problem", s.problem);
     f.set_attribute("/flattening", "method", s.method);
+    f.set_attribute("/flattening", "untangled", static_cast<std::int64_t>(s.untangled));
     f.set_attribute("/flattening", "newton_iterations", static_cast<std::int64_t>(s.newton_iterations));
     f.set_attribute("/flattening", "degenerate", static_cast<std::int64_t>(s.degenerate));
     f.set_attribute("/flattening", "description",

@@ -1,4 +1,5 @@
 #include "problems/flattening/scale_factor.hpp"
+#include "control/cholmod_quiet.hpp"
 
 #include <Eigen/CholmodSupport>
 #include <cmath>
@@ -25,7 +26,9 @@ fem::Vector isometric_boundary_scale_factor(const fem::MeshGeometry& geometry, c
     const fem::Vector zero = fem::Vector::Zero(static_cast<Eigen::Index>(partition.boundary().size()));
     if (partition.num_interior() == 0) return partition.assemble(fem::Vector(), zero);
     const auto blocks = partition.blocks(geometry.cotan_laplacian());
-    Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior(blocks.II);
+    Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior;
+    control::quiet_cholmod(interior);
+    interior.compute(blocks.II);
     if (interior.info() != Eigen::Success) throw std::runtime_error("the interior block of the cotan Laplacian is not positive definite");
     const fem::Vector ui = interior.solve(partition.restrict_interior(phi - geometry.angle_defect()));
     return partition.assemble(ui, zero);

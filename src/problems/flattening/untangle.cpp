@@ -1,0 +1,120 @@
+#include "problems/flattening/untangle.hpp"
+
+#include <Eigen/SparseLU>
+#include <cmath>
+#include <vector>
+
+namespace madcones::problems {
+
+namespace {
+
+int count_flips(const ConeLayout& layout, int faces, std::vector<int>* which = nullptr) {
+    const auto& w = layout.cut.corner_wedge;
+    int flips = 0;
+    for (int t = 0; t < faces; ++t) {
+        const Eigen::Vector2d p = layout.uv.row(w[3 * t + 1]) - layout.uv.row(w[3 * t]);
+        const Eigen::Vector2d q = layout.uv.row(w[3 * t + 2]) - layout.uv.row(w[3 * t]);
+        if (!(p.x() * q.y() - p.y() * q.x() > 0)) {
+            ++flips;
+            if (which) which->push_back(t);
+        }
+    }
+    return flips;
+}
+
+}  // namespace
+
+UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vector& log_scale, ConeLayout& layout, int max_rings) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const int f = mesh.num_triangles(), n = mesh.num_vertices();
+    const auto& wedge = layout.cut.corner_wedge;
+    const int nw = layout.cut.num_wedges();
+    UntangleReport report;
+    std::vector<int> flipped;
+    report.flipped_before = report.flipped_after = count_flips(layout, f, &flipped);
+    if (flipped.empty()) return report;
+
+    std::vector<std::vector<int>> vertex_triangles(n);
+    for (int t = 0; t < f; ++t)
+        for (int c = 0; c < 3; ++c) vertex_triangles[mesh.triangles(t, c)].push_back(t);
+    std::vector<char> on_boundary(nw, 0);
+    for (int w : layout.boundary_wedges) on_boundary[w] = 1;
+    const auto& angle = geometry.corner_angles();
+
+    // Rings of mesh vertices around the flips, grown breadth first: ring[v] = distance.
+    std::vector<int> ring(n, -1), frontier;
+    for (int t : flipped)
+        for (int c = 0; c < 3; ++c)
+            if (ring[mesh.triangles(t, c)] < 0) {
+                ring[mesh.triangles(t, c)] = 0;
+                frontier.push_back(mesh.triangles(t, c));
+            }
+    int reached = 0;
+    const Eigen::MatrixX2d original = layout.uv;
+    Eigen::MatrixX2d best = layout.uv;
+    for (int rings = 1; rings <= max_rings; rings *= 2) {
+        while (reached < rings) {  // grow the rings up to `rings`
+            std::vector<int> next;
+            for (int v : frontier)
+                for (int t : vertex_triangles[v])
+                    for (int c = 0; c < 3; ++c)
+                        if (ring[mesh.triangles(t, c)] < 0) {
+                            ring[mesh.triangles(t, c)] = reached + 1;
+                            next.push_back(mesh.triangles(t, c));
+                        }
+            frontier = std::move(next);
+            ++reached;
+        }
+        // Free: the UV vertices of the region's mesh vertices that are not on the layout's boundary.
+        std::vector<int> index(nw, -1), free;
+        for (int t = 0; t < f; ++t)
+            for (int c = 0; c < 3; ++c) {
+                const int v = mesh.triangles(t, c), w = wedge[3 * t + c];
+                if (ring[v] >= 0 && ring[v] < rings && !on_boundary[w] && index[w] < 0) {
+                    index[w] = static_cast<int>(free.size());
+                    free.push_back(w);
+                }
+            }
+        if (free.empty()) break;
+        // Σ_j w_ij (x_i − x_j) = 0 with mean-value weights w_ij = Σ tan(θ_i/2) / r_ij over the
+        // triangles at i that hold the edge ij (θ_i the mesh's angle at i, r_ij the scaled length).
+        std::vector<Eigen::Triplet<double>> entries;
+        Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(free.size()), 2);
+        for (int t = 0; t < f; ++t)
+            for (int c = 0; c < 3; ++c) {
+                const int i = index[wedge[3 * t + c]];
+                if (i < 0) continue;
+                const double half = std::tan(0.5 * angle(t, c));
+                const int vi = mesh.triangles(t, c);
+                for (int k : {1, 2}) {
+                    const int cj = (c + k) % 3, vj = mesh.triangles(t, cj), wj = wedge[3 * t + cj];
+                    const double r = std::exp(0.5 * (log_scale[vi] + log_scale[vj])) * (mesh.positions.row(vi) - mesh.positions.row(vj)).norm();
+                    const double weight = half / r;
+                    entries.emplace_back(i, i, weight);
+                    if (index[wj] >= 0)
+                        entries.emplace_back(i, index[wj], -weight);
+                    else
+                        rhs.row(i) += weight * layout.uv.row(wj);
+                }
+            }
+        fem::SparseMatrix A(static_cast<Eigen::Index>(free.size()), static_cast<Eigen::Index>(free.size()));
+        A.setFromTriplets(entries.begin(), entries.end());
+        Eigen::SparseLU<fem::SparseMatrix> lu(A);
+        if (lu.info() != Eigen::Success) break;
+        const Eigen::MatrixX2d x = lu.solve(rhs);
+        for (size_t k = 0; k < free.size(); ++k) layout.uv.row(free[k]) = x.row(static_cast<Eigen::Index>(k));
+        const int flips = count_flips(layout, f);
+        report.rings = rings;
+        if (flips < report.flipped_after) {
+            report.flipped_after = flips;
+            report.moved = static_cast<int>(free.size());
+            best = layout.uv;
+        }
+        if (flips == 0) break;
+        layout.uv = original;  // each region starts from the layout as it was
+    }
+    layout.uv = best;
+    return report;
+}
+
+}  // namespace madcones::problems
