@@ -94,7 +94,7 @@ RawMesh read_off(const std::filesystem::path& path) {
         if (*k < 3)
             throw MeshInputError(path, lines.where() + ": face " + std::to_string(f) + " has " + std::to_string(*k) +
                                            " vertices (at least 3 are needed)");
-        if (static_cast<long long>(tok.size()) < *k + 1)
+        if (*k >= static_cast<long long>(tok.size()))  // not *k + 1 > size: a count near 2⁶³ overflows
             throw MeshInputError(path, lines.where() + ": face " + std::to_string(f) + " declares " + std::to_string(*k) +
                                            " vertices but lists " + std::to_string(tok.size() - 1) + " (garbled or truncated file)");
         std::vector<int> polygon;
