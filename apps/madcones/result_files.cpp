@@ -1,5 +1,6 @@
 #include "apps/madcones/result_files.hpp"
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <optional>
@@ -108,6 +109,8 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
     const InterruptWatch interrupts;  // from here a Ctrl-C removes the staged files (interrupts.hpp)
     io::OutputSet out;
 
+    bool all_flattened = true;  // then the per-face distortions go into the XDMF and .msh views
+    for (const auto& run : in.runs) all_flattened &= run->flattening.has_value();
     const auto h5 = out.stage(h5_final);
     if (several) {
         problems::CombinedResultsContent content{in.mesh, file_vertices(in.numbering, in.mesh.num_vertices()), {},
@@ -119,17 +122,30 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
         problems::write_results_h5(h5, content_of(o, *in.runs.front(), in.total_seconds));
     }
     InterruptWatch::check();
-    bool all_flattened = true;
-    for (const auto& run : in.runs) all_flattened &= run->flattening.has_value();
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.mesh.num_vertices(),
                                  in.mesh.num_triangles(), all_flattened);
     using R = problems::ConeResult;
-    io::write_msh_with_views(out.stage(prefix + ".msh"), in.mesh,
-                             {{"log scale factor", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.log_scale; })},
-                              {"cone measure mu", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.mu; })},
-                              {"pre-dual phi", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.phi; })},
-                              {"final log scale factor",
-                               combined(in, [](const R& r) -> const fem::Vector& { return r.final_configuration().fields.log_scale; })}});
+    std::vector<io::NodeView> views = {
+        {"log scale factor", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.log_scale; })},
+        {"cone measure mu", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.mu; })},
+        {"pre-dual phi", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.phi; })},
+        {"final log scale factor",
+         combined(in, [](const R& r) -> const fem::Vector& { return r.final_configuration().fields.log_scale; })}};
+    if (all_flattened) {
+        // Per triangle, each component's own; ±1e30 for the infinite values of a degenerate UV
+        // triangle, which Gmsh's text format would not read back.
+        for (const auto& [name, pick] : {std::pair{"uv log area distortion", &problems::Flattening::log_area},
+                                         std::pair{"uv conformal distortion", &problems::Flattening::conformal}}) {
+            fem::Vector whole = fem::Vector::Zero(in.mesh.num_triangles());
+            for (const auto& run : in.runs) {
+                const fem::Vector& values = (*run->flattening).*pick;
+                for (size_t t = 0; t < run->triangle.size(); ++t)
+                    whole[run->triangle[t]] = std::clamp(values[static_cast<Eigen::Index>(t)], -1e30, 1e30);
+            }
+            views.push_back({name, whole, true});
+        }
+    }
+    io::write_msh_with_views(out.stage(prefix + ".msh"), in.mesh, views);
     const auto& first = in.runs.front()->result();
     std::string variants;
     for (const auto& run : in.runs)

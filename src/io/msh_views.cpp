@@ -44,9 +44,10 @@ void check_arguments(const std::filesystem::path& path, const fem::SurfaceMesh& 
         if (view.name.empty()) fail("a view has no name");
         if (view.name.find_first_of("\"\n\r") != std::string::npos)
             fail("view name '" + view.name + "' contains a quote or line break");
-        if (view.values.size() != mesh.num_vertices())
-            fail("view '" + view.name + "' has " + std::to_string(view.values.size()) + " values for " +
-                 std::to_string(mesh.num_vertices()) + " vertices");
+        const Eigen::Index expected = view.on_triangles ? mesh.num_triangles() : mesh.num_vertices();
+        if (view.values.size() != expected)
+            fail("view '" + view.name + "' has " + std::to_string(view.values.size()) + " values for " + std::to_string(expected) +
+                 (view.on_triangles ? " triangles" : " vertices"));
     }
 }
 
@@ -66,10 +67,15 @@ void write_to(const std::filesystem::path& file, const fem::SurfaceMesh& mesh, c
         gmsh::model::getCurrent(model);
         std::vector<std::size_t> node_tags(mesh.num_vertices());  // as add_gmsh_surface numbers them
         std::iota(node_tags.begin(), node_tags.end(), std::size_t{1});
+        std::vector<std::size_t> element_tags(mesh.num_triangles());
+        std::iota(element_tags.begin(), element_tags.end(), std::size_t{1});
         for (const NodeView& view : views) {
             const int tag = gmsh::view::add(view.name);
             const std::vector<double> data(view.values.data(), view.values.data() + view.values.size());
-            gmsh::view::addHomogeneousModelData(tag, 0, model, "NodeData", node_tags, data, 0.0, 1);
+            if (view.on_triangles)
+                gmsh::view::addHomogeneousModelData(tag, 0, model, "ElementData", element_tags, data, 0.0, 1);
+            else
+                gmsh::view::addHomogeneousModelData(tag, 0, model, "NodeData", node_tags, data, 0.0, 1);
             gmsh::view::write(tag, name, true);
             gmsh::view::remove(tag);
         }

@@ -1,7 +1,7 @@
 #pragma once
 // A surface mesh plus per-vertex fields as one Gmsh .msh file (MSH 4.1, ASCII): the mesh
 // (one discrete surface, node tags 1..n in vertex order, triangles 1..m) followed by one
-// $NodeData block per view, so `gmsh file.msh` shows every field. The file appears
+// $NodeData (or, per triangle, $ElementData) block per view, so `gmsh file.msh` shows every field. The file appears
 // complete or not at all.
 //
 // ASCII because Gmsh writes it that way reliably when appending views; Gmsh prints 16
@@ -19,7 +19,8 @@ namespace madcones::io {
 
 struct NodeView {
     std::string name;        // the view's name in Gmsh (no '"' or line breaks)
-    Eigen::VectorXd values;  // one value per vertex
+    Eigen::VectorXd values;  // one value per vertex, or per triangle with on_triangles
+    bool on_triangles = false;  // an $ElementData view (element tags 1..m in triangle order)
 };
 
 // Throws MeshOutputError for a mesh with out-of-range triangle indices, a view of the wrong

@@ -37,7 +37,8 @@ struct Reopened {
     std::vector<std::size_t> node_tags;
     std::vector<double> coords;
     std::size_t triangles = 0;
-    std::map<std::string, std::map<std::size_t, double>> views;  // name -> node tag -> value
+    std::map<std::string, std::map<std::size_t, double>> views;  // name -> node (or element) tag -> value
+    std::map<std::string, std::string> types;                     // name -> NodeData / ElementData
 };
 
 Reopened reopen(const std::filesystem::path& path) {
@@ -59,7 +60,8 @@ Reopened reopen(const std::filesystem::path& path) {
             double time = 0;
             int components = 0;
             gmsh::view::getHomogeneousModelData(tag, 0, type, data_tags, data, time, components);
-            REQUIRE(type == "NodeData");
+            REQUIRE((type == "NodeData" || type == "ElementData"));
+            r.types[name] = type;
             REQUIRE(components == 1);
             REQUIRE(data.size() == data_tags.size());
             for (std::size_t i = 0; i < data.size(); ++i) r.views[name][data_tags[i]] = data[i];
@@ -121,6 +123,19 @@ TEST_CASE("write_msh_with_views re-opens in Gmsh with mesh and views", "[msh]") 
             // ASCII .msh: Gmsh prints 16 significant digits.
             CHECK(value == Approx(expected[static_cast<int>(tag) - 1]).epsilon(1e-15).margin(0));
         }
+    }
+
+    SECTION("a per-triangle view is ElementData on the triangles' tags") {
+        Eigen::VectorXd area(mesh.num_triangles());
+        for (int t = 0; t < mesh.num_triangles(); ++t) area[t] = 0.5 + t;
+        io::write_msh_with_views(path, mesh, {{"u", u}, {"area", area, true}});
+        const Reopened again = reopen(path);
+        REQUIRE(again.types.at("area") == "ElementData");
+        CHECK(again.types.at("u") == "NodeData");
+        REQUIRE(again.views.at("area").size() == static_cast<std::size_t>(mesh.num_triangles()));
+        for (const auto& [tag, value] : again.views.at("area")) CHECK(value == area[static_cast<int>(tag) - 1]);
+        CHECK_THAT(message_of([&] { io::write_msh_with_views(path, mesh, {{"a", Eigen::VectorXd::Ones(4), true}}); }),
+                   Catch::Contains("view 'a' has 4 values for 50 triangles"));
     }
 
     SECTION("no views: just the mesh") {
