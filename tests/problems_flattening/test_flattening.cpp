@@ -226,6 +226,15 @@ TEST_CASE("the local repair lowers the flips of a folded layout and leaves its b
     std::vector<int> cone_vertices;
     for (const auto& c : fin.cones) cone_vertices.push_back(c.vertex);
     problems::ConeLayout layout = problems::layout_with_scale_factor(*m->geometry, fin.fields.log_scale, cone_vertices);
+    // The scaled metric's weights fold less near these strong cones, on the same boundary.
+    const auto scaled = problems::layout_with_scale_factor(*m->geometry, fin.fields.log_scale, cone_vertices,
+                                                           problems::HarmonicWeights::scaled_metric);
+    const int flips_input = problems::measure_layout(*m->geometry, layout).flipped;
+    const auto scaled_quality = problems::measure_layout(*m->geometry, scaled);
+    INFO("flips: input weights " << flips_input << ", scaled metric " << scaled_quality.flipped);
+    CHECK(scaled_quality.flipped < flips_input);
+    CHECK(scaled_quality.seam_mismatch <= 1e-9);
+    for (int w : layout.boundary_wedges) CHECK(scaled.uv.row(w) == layout.uv.row(w));
     const problems::ConeLayout before = layout;
     const auto report = problems::untangle_flips(*m->geometry, fin.fields.log_scale, layout);
     REQUIRE(report.flipped_before > 0);

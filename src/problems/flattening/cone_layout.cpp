@@ -24,7 +24,41 @@ double signed_area(const Eigen::MatrixX2d& uv, int a, int b, int c) {
 
 }  // namespace
 
-ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones) {
+// The cotan Laplacian of the cut mesh in the scaled metric e^{(u_i+u_j)/2}ℓ_ij rather than
+// the input's: the coordinates of a flat metric's layout are discrete harmonic for its own
+// cotan weights (linear precision), so with these weights the extension reproduces the
+// layout the scaled lengths describe wherever they are nearly flat — near strong cones, where
+// u changes a lot within one ring, the input's weights do not (the discrete counterpart of
+// the conformal invariance of harmonic maps fails there and the extension folds). A triangle
+// whose scaled lengths violate the triangle inequality contributes nothing.
+static fem::SparseMatrix scaled_metric_laplacian(const fem::MeshGeometry& geometry, const fem::Vector& u, const fem::CutGraph& cut) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    std::vector<Eigen::Triplet<double>> entries;
+    entries.reserve(12 * static_cast<size_t>(mesh.num_triangles()));
+    for (int t = 0; t < mesh.num_triangles(); ++t) {
+        double length[3], angle[3];
+        for (int c = 0; c < 3; ++c) {
+            const int a = mesh.triangles(t, (c + 1) % 3), b = mesh.triangles(t, (c + 2) % 3);
+            length[c] = std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
+        }
+        triangle_angles(length[0], length[1], length[2], angle);
+        if (angle[0] == 0 || angle[1] == 0 || angle[2] == 0) continue;
+        for (int c = 0; c < 3; ++c) {
+            const double w = 0.5 / std::tan(angle[c]);
+            const int i = cut.corner_wedge[3 * t + (c + 1) % 3], j = cut.corner_wedge[3 * t + (c + 2) % 3];
+            entries.emplace_back(i, i, w);
+            entries.emplace_back(j, j, w);
+            entries.emplace_back(i, j, -w);
+            entries.emplace_back(j, i, -w);
+        }
+    }
+    fem::SparseMatrix L(cut.num_wedges(), cut.num_wedges());
+    L.setFromTriplets(entries.begin(), entries.end());
+    return L;
+}
+
+ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones,
+                                    HarmonicWeights weights) {
     const fem::SurfaceMesh& mesh = geometry.mesh();
     const fem::Topology& topology = geometry.topology();
     ConeLayout out;
@@ -119,7 +153,8 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     for (int i = 0; i < nb; ++i) out.uv.row(loop[i]) -= (arc[i] / perimeter) * point.transpose();
     const fem::VertexPartition partition(disc_topology);
     if (partition.num_interior() > 0) {
-        const auto blocks = partition.blocks(disc_geometry.cotan_laplacian());
+        const auto blocks = partition.blocks(weights == HarmonicWeights::scaled_metric ? scaled_metric_laplacian(geometry, u, out.cut)
+                                                                                         : disc_geometry.cotan_laplacian());
         Eigen::CholmodDecomposition<fem::SparseMatrix, Eigen::Lower> interior;
         control::quiet_cholmod(interior);
         interior.compute(blocks.II);

@@ -27,7 +27,14 @@ struct ConeLayout {
 // `cones`: the vertices the cut must pass through (those with φ ≠ 0). Throws
 // std::invalid_argument if the mesh cannot be cut into a disc (not a connected orientable
 // manifold, or a closed genus-0 surface with fewer than two cones).
-ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones);
+// x and y are harmonic for the cotan weights of the input mesh (Sawhney & Crane's choice: the
+// continuous harmonic map is conformally invariant), or of the scaled metric e^{(u_i+u_j)/2}ℓ_ij,
+// for which the coordinates of a nearly flat scaled metric are nearly harmonic (linear
+// precision): better near strong cones, where u changes a lot within one ring, and worse on
+// some meshes elsewhere (doc/flattening.md §4).
+enum class HarmonicWeights { input_mesh, scaled_metric };
+ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem::Vector& u, const std::vector<int>& cones,
+                                    HarmonicWeights weights = HarmonicWeights::input_mesh);
 
 // The layout of `cut`'s disc in a flat metric given by its edge lengths (one per edge of the
 // Topology, e.g. discrete_conformal.hpp's): triangles unfolded one by one across the uncut

@@ -118,13 +118,20 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
     for (const auto& c : cones) cone_vertices.push_back(c.vertex);
     Flattening out = measured(geometry, cones, layout_with_scale_factor(geometry, log_scale, cone_vertices));
     out.stats.method = "harmonic";
+    if (!out.stats.valid) {
+        // The same boundary, x and y harmonic for the scaled metric's weights instead.
+        Flattening scaled = measured(geometry, cones,
+                                     layout_with_scale_factor(geometry, log_scale, cone_vertices, HarmonicWeights::scaled_metric));
+        scaled.stats.method = "harmonic (scaled metric)";
+        if (scaled.stats.valid || scaled.stats.flipped < out.stats.flipped) out = std::move(scaled);
+    }
     if (!out.stats.valid && out.stats.flipped > 0) {
-        // First the cheap local repair around the flips (untangle.hpp).
+        // Then the cheap local repair around the flips (untangle.hpp).
         ConeLayout repaired = out.layout;
         const UntangleReport r = untangle_flips(geometry, log_scale, repaired);
         if (r.flipped_after < r.flipped_before) {
             Flattening local = measured(geometry, cones, std::move(repaired));
-            local.stats.method = "harmonic, untangled";
+            local.stats.method = out.stats.method + ", untangled";
             local.stats.untangled = r.moved;
             if (local.stats.valid || local.stats.flipped < out.stats.flipped) out = std::move(local);
         }

@@ -29,8 +29,9 @@ struct FlatteningStats {
     double closing_correction = 0;
     double seconds = 0;
     std::string method;           // "harmonic" (boundary first, then harmonic x and y),
-                                  // "harmonic, untangled" (flips repaired locally) or
-                                  // "discrete conformal" (where the harmonic one flipped)
+                                  // "harmonic (scaled metric)" (the scaled metric's weights),
+                                  // either + ", untangled" (flips repaired locally), or
+                                  // "discrete conformal" (where the harmonic ones flipped)
     int untangled = 0;            // UV vertices placed again by the local repair (untangle.hpp)
     int newton_iterations = 0;    // of the discrete conformal metric (0: not needed)
     int degenerate = 0;           // triangles the discrete conformal metric leaves degenerate

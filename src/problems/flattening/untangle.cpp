@@ -1,7 +1,10 @@
 #include "problems/flattening/untangle.hpp"
 
+#include "problems/flattening/discrete_conformal.hpp"
+
 #include <Eigen/SparseLU>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace madcones::problems {
@@ -84,7 +87,15 @@ UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vect
             for (int c = 0; c < 3; ++c) {
                 const int i = index[wedge[3 * t + c]];
                 if (i < 0) continue;
-                const double half = std::tan(0.5 * angle(t, c));
+                // The angle at i in the scaled metric (the mesh's where its lengths degenerate).
+                double length[3], scaled_angle[3];
+                for (int e = 0; e < 3; ++e) {
+                    const int a = mesh.triangles(t, (e + 1) % 3), b = mesh.triangles(t, (e + 2) % 3);
+                    length[e] = std::exp(0.5 * (log_scale[a] + log_scale[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
+                }
+                triangle_angles(length[0], length[1], length[2], scaled_angle);
+                const double theta = scaled_angle[c] > 0 && scaled_angle[c] < std::numbers::pi ? scaled_angle[c] : angle(t, c);
+                const double half = std::tan(0.5 * theta);
                 const int vi = mesh.triangles(t, c);
                 for (int k : {1, 2}) {
                     const int cj = (c + k) % 3, vj = mesh.triangles(t, cj), wj = wedge[3 * t + cj];
