@@ -84,9 +84,11 @@ def weighted_quantile(values, weights, q):
 def render_uv(path, pos, uv, fv, ft, seams, title, dpi=110):
     la, flipped, weight = log_area(pos, uv, fv, ft)
     finite = np.isfinite(la)
-    # Colour limits at the 98th percentile of |log area| by area, so that a few extreme
-    # faces at the cones do not wash out the rest.
-    vmax = max(weighted_quantile(np.abs(la[finite]), weight[finite], 0.98) if finite.any() else 1.0, 1e-3)
+    # Colour limits at the 98th percentile of |log area| weighted by UV area — what the picture
+    # shows — so that faces the layout shrinks to nothing (thin features, cones) do not wash
+    # out the rest.
+    uv_weight = np.abs(signed_areas(uv[ft]))
+    vmax = max(weighted_quantile(np.abs(la[finite]), uv_weight[finite], 0.98) if finite.any() else 1.0, 1e-3)
     w, h = np.ptp(uv[:, 0]), np.ptp(uv[:, 1])
     aspect = min(max(h / max(w, 1e-300), 0.3), 2.5)
     fig, ax = plt.subplots(figsize=(7.5, 0.9 + 6.0 * aspect), dpi=dpi)
@@ -120,7 +122,7 @@ def render_uv(path, pos, uv, fv, ft, seams, title, dpi=110):
     sm = plt.cm.ScalarMappable(cmap="RdBu_r", norm=plt.Normalize(-vmax, vmax))
     fig.colorbar(sm, ax=ax, shrink=0.7, label="log area distortion log(σ₁σ₂)")
     rms = np.sqrt(np.sum(weight[finite] * la[finite] ** 2) / np.sum(weight[finite]))
-    ax.set_title("%s\n%d faces, %d UV vertices, %d seam edges, %d flipped%s; log area RMS %.3g (by area), colours ±%.3g" % (
+    ax.set_title("%s\n%d faces, %d UV vertices, %d seam edges, %d flipped%s; log area RMS %.3g (by area), colours clipped at ±%.3g" % (
         title, len(fv), len(uv), len(seam_set), int(flipped.sum()), " (outlined)" if flipped.any() else "",
         rms, vmax), fontsize=9)
     fig.savefig(path, bbox_inches="tight")

@@ -9,12 +9,11 @@ void print_flattening_line(std::FILE* out, const FlatteningOutcome& f) {
         return;
     }
     const auto& s = f.flattening->stats;
-    const std::string verdict = s.valid ? "" : "NOT VALID (" + s.problem + "), ";
     std::fprintf(out,
-                 "  flattening  %s%d UV vertices, %d seam edges, log area RMS %.4g (std %.4g, max %.4g), σ₁/σ₂ mean %.4g "
+                 "  flattening  %d UV vertices, %d seam edges, log area RMS %.4g (std %.4g, max %.4g), σ₁/σ₂ mean %.4g "
                  "(max %.4g), %.3f s\n",
-                 verdict.c_str(), s.wedges, s.seam_edges, s.log_area_rms, s.log_area_std, s.log_area_max, s.qc_mean, s.qc_max,
-                 s.seconds);
+                 s.wedges, s.seam_edges, s.log_area_rms, s.log_area_std, s.log_area_max, s.qc_mean, s.qc_max, s.seconds);
+    if (!s.valid) std::fprintf(out, "              NOT VALID: %s\n", s.problem.c_str());
 }
 
 void warn_invalid_flattening(const FlatteningOutcome& f, const std::string& app, const std::string& where) {
