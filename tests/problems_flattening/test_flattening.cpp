@@ -246,3 +246,18 @@ TEST_CASE("the local repair lowers the flips of a folded layout and leaves its b
     CHECK(moved == report.moved);
     CHECK(moved < layout.cut.num_wedges() / 4);  // local
 }
+
+TEST_CASE("a strong cone's layout is the exact discrete conformal one: conformal, not just unfolded", "[flattening]") {
+    // lion-head's one cone has angle defect 1.81π: the linearised boundary curve needs a 24 %
+    // correction to close, and that layout has σ₁/σ₂ ≈ 1.9 almost everywhere. The exact metric
+    // closes by itself.
+    const Solved s = solve_and_flatten(test::load_cgal("lion-head.off"), "auto");
+    const auto& st = s.flattening.stats;
+    CHECK(st.method == "discrete conformal");
+    CHECK(st.valid);
+    CHECK(st.qc_mean < 1.1);
+    std::vector<int> cones;
+    for (const auto& c : s.result.final_configuration().cones) cones.push_back(c.vertex);
+    const auto linear = problems::layout_with_scale_factor(*s.mesh->geometry, s.result.final_configuration().fields.log_scale, cones);
+    CHECK(linear.closing_correction > problems::kLargeClosingCorrection);
+}

@@ -136,10 +136,14 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
             if (local.stats.valid || local.stats.flipped < out.stats.flipped) out = std::move(local);
         }
     }
-    if (!out.stats.valid) {
-        // The harmonic extension folds (near strong cones, or between boundary loops): lay
-        // the disc out in the exact discretely conformal metric instead, where no
-        // non-degenerate triangle can flip. Same cut, same boundary values of u.
+    if (!out.stats.valid || out.stats.closing_correction > kLargeClosingCorrection) {
+        // The harmonic extension folds (near strong cones, or between boundary loops), or
+        // the boundary curve of the linearised metric needed a large correction to close
+        // (a strong cone: lion-head's 1.8π one needs 24 %, and the layout is then far from
+        // conformal everywhere): lay the disc out in the exact discretely conformal metric
+        // instead, which closes by itself and where no non-degenerate triangle can flip.
+        // Same cut, same boundary values of u.
+        const bool was_valid = out.stats.valid;
         const fem::Topology& topology = geometry.topology();
         const int n = geometry.mesh().num_vertices();
         fem::Vector target = fem::Vector::Constant(n, 2 * std::numbers::pi);
@@ -152,8 +156,8 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
         exact.stats.newton_iterations = metric.iterations;
         exact.stats.degenerate = metric.degenerate;
         if (metric.converged && exact.stats.valid) {
-            out = std::move(exact);
-        } else {
+            if (!was_valid || exact.stats.qc_mean < out.stats.qc_mean) out = std::move(exact);
+        } else if (!was_valid) {
             // The exact metric degenerates (some triangle cannot keep positive angles with
             // these cones on this mesh): keep the harmonic layout, whose distortion is
             // measured honestly, and say that the exact one was tried.

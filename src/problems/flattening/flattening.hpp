@@ -41,6 +41,10 @@ struct FlatteningStats {
 
 // A layout whose angle sums are off by more than this is not a flattening with the cones.
 inline constexpr double kMaxAngleError = 1e-6;
+// A boundary curve that needed a larger relative length correction to close comes from a
+// linearisation too far off (strong cones: lion-head 24 %; eight 0.6 %, homer 0.2 %, where the
+// linear layout is as good); the exact discrete conformal metric is tried then.
+inline constexpr double kLargeClosingCorrection = 1e-2;
 
 struct Flattening {
     ConeLayout layout;             // uv scaled so that the layout's area equals the mesh's, min x = min y = 0
