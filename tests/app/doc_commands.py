@@ -20,6 +20,9 @@ Every code block (and every --help footer) runs in a fresh temporary directory, 
 later lines see the files of earlier ones. The program is resolved to APPS_DIR. Expected exit
 status 0, or N where the doc's comment on the line says so (`# exit status N`, `# exits N`).
 
+A `printf '…' > FILE` or `echo … > FILE` line with a relative FILE writes an input for the
+lines after it: it runs as shown, and FILE counts as an earlier output.
+
 Not run, with a line saying why: commands with placeholders (MESH, FILE, G, …) instead of a
 file. FAIL without being run: a command naming a mesh file (.obj .off .ply .stl .msh) that is
 neither in libcgal-demo nor written earlier in its block (a reader cannot run it as shown), and
@@ -45,6 +48,9 @@ from concurrent.futures import ThreadPoolExecutor
 PROGRAMS = ("madcones", "madcones-inspect", "madcones-render", "madcones-render-uv", "madcones-flatten", "madcones-study",
             "madcones-study-plot")
 # A command line: optional `$ ` prompt, optional path prefix, one of the programs, then a blank or the end.
+# A line that writes a small input file for the commands after it (`printf '…' > out/x.txt`):
+# run as shown, in the block's directory; the file counts as an earlier output.
+SETUP_RE = re.compile(r"^(?:\$\s+)?(?:printf|echo)\s.*>\s*([A-Za-z0-9_.][^\s/]*(?:/[^\s/]+)*)\s*$")
 COMMAND_RE = re.compile(
     r"^(?:\$\s+)?([^\s$#]*/)?(madcones(?:-inspect|-render-uv|-render|-flatten|-study-plot|-study)?)(?=\s|$)")
 # The only path prefix a doc may put before a program: the build directory scripts/setup.sh makes.
@@ -117,7 +123,7 @@ def commands_of_block(body, prompt_only=None):
         k += 1
         if prompt_only and not text.startswith("$ "):
             continue
-        if not COMMAND_RE.match(text):
+        if not COMMAND_RE.match(text) and not SETUP_RE.match(text):
             continue
         while text.endswith("\\") and k < len(stripped):
             text = text[:-1].rstrip() + " " + stripped[k][1]
@@ -211,6 +217,11 @@ def prepare(commands, apps_dir, meshes_dir):
     meshes = set(os.listdir(meshes_dir))
     outputs = {}                         # block -> output prefixes of runnable commands so far
     for c in commands:
+        setup = SETUP_RE.match(c.text)
+        if setup:
+            outputs.setdefault(c.block, []).append(setup.group(1))
+            c.argv = c.text[2:] if c.text.startswith("$ ") else c.text
+            continue
         try:
             tokens = tokenize(c.text)
         except ValueError as e:
