@@ -264,3 +264,43 @@ TEST_CASE("madcones-flatten refuses bad input with one line and writes nothing",
     CHECK(version.status == 0);
     CHECK(version.out.find("madcones-flatten") != std::string::npos);
 }
+
+TEST_CASE("a mesh of several components gets one chart per component side by side in one OBJ", "[app][flattening]") {
+    // knot1 (a torus, no cones) and mushroom (a disc) in one file, the mushroom's vertices after the knot's.
+    const auto knot = madcones::test::read_plain_off(mesh("knot1.off")), mush = madcones::test::read_plain_off(mesh("mushroom.off"));
+    const fs::path dir = madcones::test::fresh_directory("madcones_flatten_components");
+    {
+        std::ofstream o(dir / "two.off");
+        o.precision(17);
+        o << "OFF\n" << knot.vertices.size() + mush.vertices.size() << ' ' << knot.faces.size() + mush.faces.size() << " 0\n";
+        for (const auto& v : knot.vertices) o << v[0] << ' ' << v[1] << ' ' << v[2] << '\n';
+        for (const auto& v : mush.vertices) o << v[0] + 10 << ' ' << v[1] << ' ' << v[2] << '\n';
+        const size_t n = knot.vertices.size();
+        for (const auto& f : knot.faces) o << "3 " << f[0] << ' ' << f[1] << ' ' << f[2] << '\n';
+        for (const auto& f : mush.faces) o << "3 " << f[0] + n << ' ' << f[1] + n << ' ' << f[2] + n << '\n';
+    }
+    const std::string prefix = (dir / "two").string();
+    const Run r = madcones_run((dir / "two.off").string() + " --output " + prefix + " --no-pictures --json -q");
+    INFO(r.err);
+    REQUIRE(r.status == 0);
+    CHECK(r.out.find("\"uv_valid\": true") != std::string::npos);
+    const UvObj obj = read_uv_obj(prefix + ".uv.obj");
+    REQUIRE(obj.fv.size() == knot.faces.size() + mush.faces.size());
+    // The two charts' UV boxes do not overlap in x: the knot's left of the mushroom's.
+    double knot_right = -1e300, mush_left = 1e300;
+    for (size_t t = 0; t < obj.ft.size(); ++t)
+        for (int k = 0; k < 3; ++k) {
+            const double x = obj.vt[obj.ft[t][k]][0];
+            if (t < knot.faces.size()) knot_right = std::max(knot_right, x);
+            else mush_left = std::min(mush_left, x);
+        }
+    CHECK(knot_right < mush_left);
+    // Each chart has the area of its unit-area component.
+    double area[2] = {0, 0};
+    for (size_t t = 0; t < obj.ft.size(); ++t) {
+        const auto &a = obj.vt[obj.ft[t][0]], &b = obj.vt[obj.ft[t][1]], &c = obj.vt[obj.ft[t][2]];
+        area[t < knot.faces.size() ? 0 : 1] += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+    }
+    CHECK(area[0] == Approx(1.0).epsilon(1e-9));
+    CHECK(area[1] == Approx(1.0).epsilon(1e-9));
+}
