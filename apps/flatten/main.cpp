@@ -4,12 +4,14 @@
 // (doc/flattening.md). Thin front end: read, pose ũ, lay out, report, write.
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <map>
 #include <numbers>
 
 #include "apps/common/flattening_report.hpp"
+#include "apps/common/interrupts.hpp"
 #include "apps/common/json_writer.hpp"
 #include "apps/common/uv_pictures.hpp"
 #include "apps/common/version_text.hpp"
@@ -26,6 +28,10 @@
 using namespace madcones;
 
 namespace {
+
+// Angle defects at most this large (a cone file's zeros, or entries for one vertex that cancel)
+// are not cones.
+constexpr double kZeroAngle = 1e-12;
 
 struct Options {
     std::string mesh, cones, output;
@@ -48,12 +54,32 @@ int run(const Options& o, const std::string& command_line) {
     for (const auto& c : problems::read_cone_file(o.cones, base))
         by_vertex[numbering.from_file(c.vertex, o.cones + ": cone vertex")] += c.angle;
     std::vector<problems::Cone> cones;
-    for (const auto& [v, a] : by_vertex) cones.push_back({v, a});
+    int zero = 0;
+    for (const auto& [v, a] : by_vertex) {
+        if (std::abs(a) <= kZeroAngle) {  // no cone (or entries that cancel): it would only add a seam
+            ++zero;
+            continue;
+        }
+        cones.push_back({v, a});
+        if (!problems::has_cone_angle(a))
+            std::fprintf(stderr,
+                         "madcones-flatten: warning: %s: the cone at vertex %d has angle defect %.5gπ ≥ 2π (cone angle ≤ 0), which "
+                         "no flattening realises\n",
+                         o.cones.c_str(), numbering.to_file(v) + base, a / std::numbers::pi);
+    }
+    if (zero)
+        std::fprintf(stderr, "madcones-flatten: warning: %s: %d vertices with a total angle defect of 0 are not cones (left out)\n",
+                     o.cones.c_str(), zero);
 
     fem::SurfaceMesh unit = mesh;
     fem::normalize_to_unit_area(unit);
     const fem::Topology topology(unit.triangles, unit.num_vertices());
     const fem::MeshGeometry geometry(unit, topology);
+    if (!topology.is_closed())  // checked here to name the vertex as the cone file does
+        for (const auto& c : cones)
+            if (topology.is_boundary_vertex(c.vertex))
+                throw std::invalid_argument(o.cones + ": cone at boundary vertex " + std::to_string(numbering.to_file(c.vertex) + base) +
+                                            ": with an isometric boundary (u = 0 there) cones must be interior vertices");
     fem::Vector log_scale;
     try {
         log_scale = problems::scale_factor_for_cones(geometry, cones);
@@ -61,17 +87,18 @@ int run(const Options& o, const std::string& command_line) {
         throw std::invalid_argument(o.cones + ": " + e.what());
     }
     std::optional<problems::Flattening> flattening;
-    std::string error;
     try {
         flattening = problems::flatten_with_cones(geometry, log_scale, cones);
-    } catch (const std::invalid_argument& e) {
-        error = e.what();
+    } catch (const std::invalid_argument& e) {  // no cut makes a disc: no layout at all
+        throw std::invalid_argument(o.mesh + ": no flattening with the cones of " + o.cones + ": " + e.what());
     }
-    const app::FlatteningOutcome outcome{flattening, error};
+    const std::string no_error;
+    const app::FlatteningOutcome outcome{flattening, no_error};
     if (!o.quiet) app::warn_invalid_flattening(outcome, "madcones-flatten", o.mesh);
 
     std::vector<std::filesystem::path> files;
-    if (!o.output.empty() && flattening) {
+    if (!o.output.empty()) {
+        const app::InterruptWatch interrupts;  // from here a Ctrl-C removes the staged files
         io::OutputSet out;
         std::vector<std::array<int, 2>> seams;
         for (int e = 0; e < topology.num_edges(); ++e)
@@ -80,7 +107,9 @@ int run(const Options& o, const std::string& command_line) {
         io::write_uv_obj(obj, {mesh, flattening->layout.cut.corner_wedge, flattening->layout.uv, seams,
                                "flattening of " + o.mesh + " with the cones of " + o.cones + ", written by madcones-flatten " +
                                    kVersion + "\nv: the mesh as read (file order); vt: one per UV vertex; f v/vt; l: the seams"});
+        app::InterruptWatch::check();
         if (o.pictures) app::render_uv_pictures(out, obj, o.output, "madcones-flatten", o.mesh);
+        app::InterruptWatch::check();
         out.commit();
         files = out.committed();
     }
@@ -100,7 +129,6 @@ int run(const Options& o, const std::string& command_line) {
                      sum / std::numbers::pi, abs_sum / std::numbers::pi,
                      topology.is_closed() ? "closed surface: L ũ = φ − Ω" : "isometric boundary: ũ = 0 there");
         app::print_flattening_line(summary, outcome);
-        if (!o.output.empty() && !flattening) std::fprintf(summary, "  wrote       nothing (no layout)\n");
         for (const auto& f : files) std::fprintf(summary, "  wrote       %s\n", f.c_str());
     }
     if (o.json) {
@@ -136,7 +164,8 @@ int main(int argc, char** argv) {
         "The cone file has one 'vertex angle_defect' pair per line ('#' comments); its '# index base N'\n"
         "header, if present, overrides --one-based. Angle defects in radians (cone angle 2π − φ).\n"
         "Exit status: 0 a layout was written or reported (also one that is not valid: uv_valid false);\n"
-        "1 error (unreadable mesh or cone file, cones that do not suit the mesh); 2 invalid options.");
+        "1 error (unreadable mesh or cone file, cones that do not suit the mesh or cannot cut it open);\n"
+        "2 invalid options; 130/143 interrupted (no output files left).");
     cli.set_version_flag("--version", app::version_text("madcones-flatten"), "print the version, git commit and library versions");
     cli.add_option("mesh", o.mesh, "mesh file (.obj .off .ply .stl .msh), one connected surface")->required();
     cli.add_option("cones", o.cones, "cone file: 'vertex angle_defect' per line (madcones' PREFIX.cones.txt)")->required();
@@ -160,6 +189,9 @@ int main(int argc, char** argv) {
     }
     try {
         return run(o, command_line);
+    } catch (const app::Interrupted& e) {
+        std::cerr << "madcones-flatten: " << e.what() << ": no output written\n";
+        app::exit_by_signal(e.signal);
     } catch (const std::invalid_argument& e) {
         std::cerr << "madcones-flatten: error: " << e.what() << "\n";
         return 1;

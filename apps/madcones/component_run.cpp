@@ -127,7 +127,7 @@ void flatten_component(ComponentRun& c) {
     const auto& fin = c.result().final_configuration();
     try {
         c.flattening = problems::flatten_with_cones(*c.geometry, fin.fields.log_scale, fin.cones);
-    } catch (const std::invalid_argument& e) {
+    } catch (const std::exception& e) {  // no cut makes a disc, or a layout's solve failed: the cones still stand
         c.flattening_error = e.what();
     }
 }

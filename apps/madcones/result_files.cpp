@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cmath>
 #include <optional>
 #include <cstdlib>
 #include <ctime>
@@ -60,8 +61,10 @@ fem::Vector combined(const ResultFilesInput& in, const fem::Vector& (*pick)(cons
 }
 
 // The UV layouts of all components in one atlas over the solved mesh: each component's
-// wedges after the previous ones', its layout moved right of theirs with a gap of 5 % of the
-// widest, so that the charts do not overlap. Empty if some component has no layout.
+// wedges after the previous ones', its layout (laid out on its own unit area) scaled by
+// √(its share of the mesh's area), so that every chart has the same texel density and the
+// atlas has area 1, and moved right of the previous ones with a gap of 5 % of the widest, so
+// that the charts do not overlap. Empty if some component has no layout.
 struct Atlas {
     std::vector<int> corner_uv;
     Eigen::MatrixX2d uv;
@@ -71,20 +74,28 @@ std::optional<Atlas> uv_atlas(const ResultFilesInput& in) {
     Atlas a;
     a.corner_uv.assign(3 * static_cast<size_t>(in.mesh.num_triangles()), -1);
     int wedges = 0;
-    double widest = 0;
+    double widest = 0, total_area = 0;
+    std::vector<double> share;
     for (const auto& run : in.runs) {
         if (!run->flattening) return std::nullopt;
         wedges += run->flattening->layout.cut.num_wedges();
-        const auto& uv = run->flattening->layout.uv;
-        widest = std::max(widest, uv.col(0).maxCoeff() - uv.col(0).minCoeff());
+        const fem::Topology t(run->original.triangles, run->original.num_vertices());
+        share.push_back(fem::MeshGeometry(run->original, t).total_area());
+        total_area += share.back();
+    }
+    for (size_t k = 0; k < in.runs.size(); ++k) {
+        share[k] = std::sqrt(share[k] / total_area);  // now the length scale of chart k
+        const auto& uv = in.runs[k]->flattening->layout.uv;
+        widest = std::max(widest, share[k] * (uv.col(0).maxCoeff() - uv.col(0).minCoeff()));
     }
     a.uv.resize(wedges, 2);
     int offset = 0;
     double x = 0;
-    for (const auto& run : in.runs) {
+    for (size_t k = 0; k < in.runs.size(); ++k) {
+        const auto& run = in.runs[k];
         const auto& layout = run->flattening->layout;
         const int nw = layout.cut.num_wedges();
-        Eigen::MatrixX2d uv = layout.uv;
+        Eigen::MatrixX2d uv = share[k] * layout.uv;
         uv.col(0).array() += x - uv.col(0).minCoeff();
         uv.col(1).array() -= uv.col(1).minCoeff();
         x += uv.col(0).maxCoeff() - x + 0.05 * widest;

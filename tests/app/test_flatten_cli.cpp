@@ -295,12 +295,17 @@ TEST_CASE("a mesh of several components gets one chart per component side by sid
             else mush_left = std::min(mush_left, x);
         }
     CHECK(knot_right < mush_left);
-    // Each chart has the area of its unit-area component.
-    double area[2] = {0, 0};
+    // The atlas has area 1, and each chart the share of its component in the mesh's area (the
+    // same texel density on both).
+    double area[2] = {0, 0}, surface[2] = {0, 0};
     for (size_t t = 0; t < obj.ft.size(); ++t) {
         const auto &a = obj.vt[obj.ft[t][0]], &b = obj.vt[obj.ft[t][1]], &c = obj.vt[obj.ft[t][2]];
         area[t < knot.faces.size() ? 0 : 1] += 0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]));
+        const auto &p = obj.v[obj.fv[t][0]], &q = obj.v[obj.fv[t][1]], &w = obj.v[obj.fv[t][2]];
+        const double e1[3] = {q[0] - p[0], q[1] - p[1], q[2] - p[2]}, e2[3] = {w[0] - p[0], w[1] - p[1], w[2] - p[2]};
+        const double n[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        surface[t < knot.faces.size() ? 0 : 1] += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
     }
-    CHECK(area[0] == Approx(1.0).epsilon(1e-9));
-    CHECK(area[1] == Approx(1.0).epsilon(1e-9));
+    CHECK(area[0] + area[1] == Approx(1.0).epsilon(1e-9));
+    CHECK(area[0] / area[1] == Approx(surface[0] / surface[1]).epsilon(1e-9));
 }

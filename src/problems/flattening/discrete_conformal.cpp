@@ -107,6 +107,15 @@ DiscreteConformalResult discrete_conformal_metric(const fem::MeshGeometry& g, co
                     entries.emplace_back(j, i, -w);
                 }
             }
+        // A vertex whose triangles are all degenerate has no weight left, and the Laplacian is
+        // singular there: a shift of 1e-10 of the mean diagonal keeps it positive definite
+        // (such a vertex then moves along its own gradient, the line search decides how far)
+        // and changes the step elsewhere by about as little.
+        double trace = 0;
+        for (const auto& e : entries)
+            if (e.row() == e.col()) trace += e.value();
+        const double shift = 1e-10 * std::max(trace / std::max(nf, 1), 1e-300);
+        for (int k = 0; k < nf; ++k) entries.emplace_back(k, k, shift);
         fem::SparseMatrix H(nf, nf);
         H.setFromTriplets(entries.begin(), entries.end());
         if (!analysed) {
@@ -114,7 +123,7 @@ DiscreteConformalResult discrete_conformal_metric(const fem::MeshGeometry& g, co
             analysed = true;
         }
         solver.factorize(H);
-        if (solver.info() != Eigen::Success) break;  // a vertex whose triangles are all degenerate
+        if (solver.info() != Eigen::Success) break;
         // The energy's gradient is r = Θ − angle sums and its Hessian H (angle sums fall by
         // H d to first order): the Newton step solves H d = −r.
         const fem::Vector d = -solver.solve(r);
@@ -127,7 +136,7 @@ DiscreteConformalResult discrete_conformal_metric(const fem::MeshGeometry& g, co
         Metric trial;
         fem::Vector trial_r;
         bool accepted = false;
-        for (int halving = 0; halving < 40; ++halving, t *= 0.5) {
+        for (int halving = 0; halving < 60; ++halving, t *= 0.5) {
             trial_u = out.u;
             for (int k = 0; k < nf; ++k) trial_u[free_vertex[k]] += t * d[k];
             trial = evaluate(g, log_length, trial_u);

@@ -119,16 +119,21 @@ Flattening flatten_with_cones(const fem::MeshGeometry& geometry, const fem::Vect
     Flattening out = measured(geometry, cones, layout_with_scale_factor(geometry, log_scale, cone_vertices));
     out.stats.method = "harmonic";
     if (!out.stats.valid) {
-        // The same boundary, x and y harmonic for the scaled metric's weights instead.
-        Flattening scaled = measured(geometry, cones,
-                                     layout_with_scale_factor(geometry, log_scale, cone_vertices, HarmonicWeights::scaled_metric));
-        scaled.stats.method = "harmonic (scaled metric)";
-        if (scaled.stats.valid || scaled.stats.flipped < out.stats.flipped) out = std::move(scaled);
+        // The same boundary, x and y harmonic for the scaled metric's weights instead. Its
+        // Laplacian can be singular (degenerate scaled triangles cutting a vertex off): then
+        // it is no better.
+        try {
+            Flattening scaled = measured(
+                geometry, cones, layout_with_scale_factor(geometry, log_scale, cone_vertices, HarmonicWeights::scaled_metric));
+            scaled.stats.method = "harmonic (scaled metric)";
+            if (scaled.stats.valid || scaled.stats.flipped < out.stats.flipped) out = std::move(scaled);
+        } catch (const std::runtime_error&) {
+        }
     }
     if (!out.stats.valid && out.stats.flipped > 0) {
         // Then the cheap local repair around the flips (untangle.hpp).
         ConeLayout repaired = out.layout;
-        const UntangleReport r = untangle_flips(geometry, log_scale, repaired);
+        const UntangleReport r = untangle_flips(geometry, log_scale, repaired);  // keeps the layout if its solve fails
         if (r.flipped_after < r.flipped_before) {
             Flattening local = measured(geometry, cones, std::move(repaired));
             local.stats.method = out.stats.method + ", untangled";

@@ -80,7 +80,8 @@ UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vect
             }
         if (free.empty()) break;
         // Σ_j w_ij (x_i − x_j) = 0 with mean-value weights w_ij = Σ tan(θ_i/2) / r_ij over the
-        // triangles at i that hold the edge ij (θ_i the mesh's angle at i, r_ij the scaled length).
+        // triangles at i that hold the edge ij (θ_i the angle at i, r_ij the length, both of the
+        // scaled metric).
         std::vector<Eigen::Triplet<double>> entries;
         Eigen::MatrixX2d rhs = Eigen::MatrixX2d::Zero(static_cast<Eigen::Index>(free.size()), 2);
         for (int t = 0; t < f; ++t)

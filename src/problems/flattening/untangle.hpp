@@ -2,8 +2,8 @@
 // Local repair of a layout with flipped triangles (doc/flattening.md §4c): the UV vertices
 // near the flips (inside a few rings of them, never on the layout's boundary, so cone angles
 // and seams stay as they are) are placed again as the solution of a Tutte-style system with
-// positive weights — Floater's mean-value weights, with the angles of the mesh and the edge
-// lengths of the scaled metric e^{(u_i+u_j)/2}ℓ. Positive weights cannot fold a patch whose
+// positive weights — Floater's mean-value weights, with the angles and edge lengths of the
+// scaled metric e^{(u_i+u_j)/2}ℓ (the mesh's angles in a triangle the scaled lengths make degenerate). Positive weights cannot fold a patch whose
 // outline is convex (Tutte, Floater); around a flip the outline is a small piece of a valid
 // layout and usually close enough. The region grows until no flip is left or a limit is hit.
 // Where a patch is embedded, every angle sum inside it is 2π again.
