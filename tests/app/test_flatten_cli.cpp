@@ -163,12 +163,12 @@ TEST_CASE("madcones --output writes the flattening as an OBJ that OpenMesh reads
 }
 
 TEST_CASE("an invalid flattening is reported, written, and leaves stdout one JSON document", "[app][flattening]") {
-    // bull.off's default cones shrink its legs by e^-20: the harmonic layout folds there and
-    // the exact discrete conformal metric degenerates (its Cholesky fails on the way, which
-    // CHOLMOD would announce on stdout if it were let).
+    // pig.off (no cones, isometric boundary): obtuse boundary triangles fold the layout, no
+    // repair can move their corners, and the exact discrete conformal metric degenerates (a
+    // failing Cholesky on the way would be announced by CHOLMOD on stdout if it were let).
     const fs::path dir = madcones::test::fresh_directory("madcones_flatten_invalid");
-    const std::string prefix = (dir / "bull").string();
-    const Run r = madcones_run(mesh("bull.off") + " --json -q --no-pictures --output " + prefix);
+    const std::string prefix = (dir / "pig").string();
+    const Run r = madcones_run(mesh("pig.off") + " --json -q --no-pictures --output " + prefix);
     REQUIRE(r.status == 0);
     CHECK(r.out.front() == '{');
     CHECK(r.out.find('\n') == r.out.size() - 1);  // one line: the document alone

@@ -154,12 +154,20 @@ TEST_CASE("a disc without cones gets the plain conformal map: isometric boundary
 }
 
 TEST_CASE("closed meshes of genus 0 to 3 and discs with several holes flatten with their default cones", "[flattening]") {
-    // The meshes of the issue whose default final cones (λ = 0.5) give a valid layout; cow,
-    // bull, elephant and pig do not (doc/flattening.md §5 explains why), and are not claimed.
-    for (const char* name : {"homer.off", "knot1.off", "eight.off", "lion-head.off", "mushroom.off", "head.off"}) {
+    // The meshes of the issue whose default final cones (λ = 0.5) give a valid layout (cow
+    // only after the repair of its folded legs); elephant and pig do not (doc/flattening.md §5
+    // explains why), and are not claimed.
+    for (const char* name : {"homer.off", "knot1.off", "eight.off", "lion-head.off", "mushroom.off", "head.off", "cow.off"}) {
         INFO(name);
         check_valid(solve_and_flatten(test::load_cgal(name), "auto"));
     }
+    // bull: valid too, its angle sums within 4e-8 (its legs are shrunk by e^-24 in area, where
+    // the layout's round-off is a larger part of each triangle).
+    const Solved bull = solve_and_flatten(test::load_cgal("bull.off"), "auto");
+    CHECK(bull.flattening.stats.valid);
+    CHECK(bull.flattening.stats.flipped == 0);
+    CHECK(bull.flattening.stats.angle_error <= 1e-7);
+    CHECK(bull.flattening.stats.seam_mismatch <= 1e-9);
 }
 
 TEST_CASE("a Gmsh sphere with one free cone bounded below 2π flattens without a flip", "[flattening]") {
@@ -238,7 +246,7 @@ TEST_CASE("the local repair lowers the flips of a folded layout and leaves its b
     const problems::ConeLayout before = layout;
     const auto report = problems::untangle_flips(*m->geometry, fin.fields.log_scale, layout);
     REQUIRE(report.flipped_before > 0);
-    CHECK(report.flipped_after < report.flipped_before);
+    CHECK(report.flipped_after == 0);  // 10 flips: the Tutte patches and the kernel moves remove them all
     CHECK(problems::measure_layout(*m->geometry, layout).flipped == report.flipped_after);
     for (int w : layout.boundary_wedges) CHECK(layout.uv.row(w) == before.uv.row(w));
     int moved = 0;

@@ -2,9 +2,11 @@
 
 #include "problems/flattening/discrete_conformal.hpp"
 
+#include <Eigen/LU>
 #include <Eigen/SparseLU>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <vector>
 
 namespace madcones::problems {
@@ -23,6 +25,54 @@ int count_flips(const ConeLayout& layout, int faces, std::vector<int>* which = n
         }
     }
     return flips;
+}
+
+// The Chebyshev centre of the kernel of wedge w's star: max s subject to, for every
+// triangle (w, a, b) in counter-clockwise order, cross(a − x, b − x) ≥ s |b − a|, i.e. x at
+// least s to the left of the line a → b. A 3-variable LP with a few constraints, solved by
+// trying every triple of them as the active set. Empty if the best s is not positive.
+std::optional<Eigen::RowVector2d> kernel_centre(const ConeLayout& layout, const std::vector<int>& wedge,
+                                               const std::vector<int>& star, int w) {
+    struct HalfPlane {
+        Eigen::Vector2d n;  // unit inward normal
+        double c;           // n·x ≥ c + s
+    };
+    std::vector<HalfPlane> planes;
+    for (int t : star) {
+        int k = 0;
+        while (wedge[3 * t + k] != w) ++k;
+        const Eigen::Vector2d a = layout.uv.row(wedge[3 * t + (k + 1) % 3]), b = layout.uv.row(wedge[3 * t + (k + 2) % 3]);
+        const Eigen::Vector2d e = b - a;
+        const double len = e.norm();
+        if (!(len > 0)) return std::nullopt;
+        const Eigen::Vector2d n(-e.y() / len, e.x() / len);  // left of a → b
+        planes.push_back({n, n.dot(a)});
+    }
+    std::optional<Eigen::RowVector2d> best;
+    double best_s = 0;
+    const int m = static_cast<int>(planes.size());
+    for (int i = 0; i < m; ++i)
+        for (int j = i + 1; j < m; ++j)
+            for (int k = j + 1; k < m; ++k) {
+                Eigen::Matrix3d A;
+                Eigen::Vector3d rhs;
+                const int idx[3] = {i, j, k};
+                for (int r = 0; r < 3; ++r) {
+                    A.row(r) << planes[idx[r]].n.x(), planes[idx[r]].n.y(), -1.0;
+                    rhs[r] = planes[idx[r]].c;
+                }
+                const Eigen::FullPivLU<Eigen::Matrix3d> lu(A);
+                if (!lu.isInvertible()) continue;
+                const Eigen::Vector3d z = lu.solve(rhs);  // (x, y, s)
+                if (!(z[2] > best_s)) continue;
+                bool feasible = true;
+                for (const auto& p : planes) feasible &= p.n.dot(z.head<2>()) >= p.c + z[2] - 1e-12 * (1 + std::abs(p.c));
+                if (feasible) {
+                    best_s = z[2];
+                    best = z.head<2>().transpose();
+                }
+            }
+    return best;
 }
 
 }  // namespace
@@ -119,13 +169,39 @@ UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vect
         report.rings = rings;
         if (flips < report.flipped_after) {
             report.flipped_after = flips;
-            report.moved = static_cast<int>(free.size());
             best = layout.uv;
         }
         if (flips == 0) break;
         layout.uv = original;  // each region starts from the layout as it was
     }
     layout.uv = best;
+
+    // Last, one vertex at a time: an interior UV vertex of a triangle that is still flipped
+    // goes to the point of its star's kernel farthest from the kernel's edges (the Chebyshev
+    // centre of the half-planes in which each of its triangles keeps a positive area), when
+    // the kernel is not empty. Its neighbours stay, so nothing else can flip.
+    std::vector<std::vector<int>> wedge_triangles(nw);
+    for (int t = 0; t < f; ++t)
+        for (int c = 0; c < 3; ++c) wedge_triangles[wedge[3 * t + c]].push_back(t);
+    for (int round = 0; round < 3 && report.flipped_after > 0; ++round) {
+        std::vector<int> still;
+        count_flips(layout, f, &still);
+        bool moved = false;
+        for (int t : still)
+            for (int c = 0; c < 3; ++c) {
+                const int w = wedge[3 * t + c];
+                if (on_boundary[w]) continue;
+                if (const auto x = kernel_centre(layout, wedge, wedge_triangles[w], w)) {
+                    layout.uv.row(w) = *x;
+                    moved = true;
+                    break;
+                }
+            }
+        report.flipped_after = count_flips(layout, f);
+        if (!moved) break;
+    }
+    report.moved = 0;
+    for (int w = 0; w < nw; ++w) report.moved += layout.uv.row(w) != original.row(w);
     return report;
 }
 

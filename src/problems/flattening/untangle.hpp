@@ -6,7 +6,10 @@
 // scaled metric e^{(u_i+u_j)/2}ℓ (the mesh's angles in a triangle the scaled lengths make degenerate). Positive weights cannot fold a patch whose
 // outline is convex (Tutte, Floater); around a flip the outline is a small piece of a valid
 // layout and usually close enough. The region grows until no flip is left or a limit is hit.
-// Where a patch is embedded, every angle sum inside it is 2π again.
+// Then, one at a time, an interior UV vertex of a triangle still flipped moves to the centre of
+// its star's kernel, where all its triangles are positive, if that kernel is not empty.
+// Where a patch is embedded, every angle sum inside it is 2π again — or off by a whole turn
+// where a fan winds round a strong cone (measure_layout tells).
 #include "fem/geometry.hpp"
 #include "problems/flattening/cone_layout.hpp"
 
