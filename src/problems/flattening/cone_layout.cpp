@@ -17,10 +17,6 @@ namespace {
 
 long long edge_key(int a, int b) { return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a; }
 
-double signed_area(const Eigen::MatrixX2d& uv, int a, int b, int c) {
-    const Eigen::Vector2d p = uv.row(b) - uv.row(a), q = uv.row(c) - uv.row(a);
-    return 0.5 * (p.x() * q.y() - p.y() * q.x());
-}
 
 }  // namespace
 
@@ -39,7 +35,7 @@ static fem::SparseMatrix scaled_metric_laplacian(const fem::MeshGeometry& geomet
         double length[3], angle[3];
         for (int c = 0; c < 3; ++c) {
             const int a = mesh.triangles(t, (c + 1) % 3), b = mesh.triangles(t, (c + 2) % 3);
-            length[c] = std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
+            length[c] = scaled_length(mesh, u, a, b);
         }
         triangle_angles(length[0], length[1], length[2], angle);
         if (angle[0] == 0 || angle[1] == 0 || angle[2] == 0) continue;
@@ -107,7 +103,7 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
         const int e = edge_of.at(edge_key(a, b));
         auto [it, fresh] = slot.emplace(e, static_cast<int>(scaled.size()));
         if (fresh) {
-            scaled.push_back(std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm());
+            scaled.push_back(scaled_length(mesh, u, a, b));
             tangent_sum.push_back(Eigen::Vector2d::Zero());
         }
         occurrence[i] = it->second;
@@ -234,7 +230,7 @@ LayoutQuality measure_layout(const fem::MeshGeometry& geometry, const ConeLayout
     const auto& wedge = layout.cut.corner_wedge;
     for (int t = 0; t < f; ++t) {
         const int w[3] = {wedge[3 * t], wedge[3 * t + 1], wedge[3 * t + 2]};
-        const double area = signed_area(layout.uv, w[0], w[1], w[2]);
+        const double area = layout.signed_area(t);
         if (!(area > 0)) ++q.flipped;
         q.log_area[t] = std::log(std::abs(area) / geometry.triangle_areas()[t]);
         for (int c = 0; c < 3; ++c) {

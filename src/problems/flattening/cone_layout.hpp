@@ -10,6 +10,7 @@
 // Σθ − (Lu)_v: 2π − φ_v for the u that solves L u = φ − Ω (a cone of curvature φ_v), 2π where
 // φ_v = 0 — exactly, up to the accuracy of u, because only lengths are corrected.
 #include <Eigen/Core>
+#include <cmath>
 #include <vector>
 
 #include "fem/cut_graph.hpp"
@@ -17,11 +18,23 @@
 
 namespace madcones::problems {
 
+// The length of mesh edge (a, b) in the conformally scaled metric: e^{(u_a+u_b)/2} ℓ_ab.
+inline double scaled_length(const fem::SurfaceMesh& mesh, const fem::Vector& u, int a, int b) {
+    return std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
+}
+
 struct ConeLayout {
     fem::CutGraph cut;
     Eigen::MatrixX2d uv;               // per wedge
     std::vector<int> boundary_wedges;  // the disc's boundary, counter-clockwise
     double closing_correction = 0;     // ‖ℓ* − ℓ̃‖ / ‖ℓ̃‖ of the boundary lengths
+
+    // Signed UV area of triangle t (positive: not flipped).
+    double signed_area(int t) const {
+        const auto& w = cut.corner_wedge;
+        const Eigen::Vector2d p = uv.row(w[3 * t + 1]) - uv.row(w[3 * t]), q = uv.row(w[3 * t + 2]) - uv.row(w[3 * t]);
+        return 0.5 * (p.x() * q.y() - p.y() * q.x());
+    }
 };
 
 // `cones`: the vertices the cut must pass through (those with φ ≠ 0). Throws

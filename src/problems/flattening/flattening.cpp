@@ -45,11 +45,7 @@ Flattening measured(const fem::MeshGeometry& geometry, const std::vector<Cone>& 
     const auto& wedge = out.layout.cut.corner_wedge;
     const int f = mesh.num_triangles();
     double uv_area = 0;
-    for (int t = 0; t < f; ++t) {
-        const Eigen::Vector2d p = out.layout.uv.row(wedge[3 * t + 1]) - out.layout.uv.row(wedge[3 * t]);
-        const Eigen::Vector2d q = out.layout.uv.row(wedge[3 * t + 2]) - out.layout.uv.row(wedge[3 * t]);
-        uv_area += 0.5 * std::abs(p.x() * q.y() - p.y() * q.x());
-    }
+    for (int t = 0; t < f; ++t) uv_area += std::abs(out.layout.signed_area(t));
     if (uv_area > 0) out.layout.uv *= std::sqrt(geometry.total_area() / uv_area);
     // In the first quadrant, touching both axes, as texture coordinates usually are.
     const Eigen::RowVector2d corner = out.layout.uv.colwise().minCoeff();

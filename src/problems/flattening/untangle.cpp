@@ -14,12 +14,9 @@ namespace madcones::problems {
 namespace {
 
 int count_flips(const ConeLayout& layout, int faces, std::vector<int>* which = nullptr) {
-    const auto& w = layout.cut.corner_wedge;
     int flips = 0;
     for (int t = 0; t < faces; ++t) {
-        const Eigen::Vector2d p = layout.uv.row(w[3 * t + 1]) - layout.uv.row(w[3 * t]);
-        const Eigen::Vector2d q = layout.uv.row(w[3 * t + 2]) - layout.uv.row(w[3 * t]);
-        if (!(p.x() * q.y() - p.y() * q.x() > 0)) {
+        if (!(layout.signed_area(t) > 0)) {
             ++flips;
             if (which) which->push_back(t);
         }
@@ -142,7 +139,7 @@ UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vect
                 double length[3], scaled_angle[3];
                 for (int e = 0; e < 3; ++e) {
                     const int a = mesh.triangles(t, (e + 1) % 3), b = mesh.triangles(t, (e + 2) % 3);
-                    length[e] = std::exp(0.5 * (log_scale[a] + log_scale[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
+                    length[e] = scaled_length(mesh, log_scale, a, b);
                 }
                 triangle_angles(length[0], length[1], length[2], scaled_angle);
                 const double theta = scaled_angle[c] > 0 && scaled_angle[c] < std::numbers::pi ? scaled_angle[c] : angle(t, c);
@@ -150,7 +147,7 @@ UntangleReport untangle_flips(const fem::MeshGeometry& geometry, const fem::Vect
                 const int vi = mesh.triangles(t, c);
                 for (int k : {1, 2}) {
                     const int cj = (c + k) % 3, vj = mesh.triangles(t, cj), wj = wedge[3 * t + cj];
-                    const double r = std::exp(0.5 * (log_scale[vi] + log_scale[vj])) * (mesh.positions.row(vi) - mesh.positions.row(vj)).norm();
+                    const double r = scaled_length(mesh, log_scale, vi, vj);
                     const double weight = half / r;
                     entries.emplace_back(i, i, weight);
                     if (index[wj] >= 0)
