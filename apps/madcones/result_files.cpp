@@ -79,8 +79,7 @@ std::optional<Atlas> uv_atlas(const ResultFilesInput& in) {
     for (const auto& run : in.runs) {
         if (!run->flattening) return std::nullopt;
         wedges += run->flattening->layout.cut.num_wedges();
-        const fem::Topology t(run->original.triangles, run->original.num_vertices());
-        share.push_back(fem::MeshGeometry(run->original, t).total_area());
+        share.push_back(1 / (run->scale * run->scale));  // its area as read: the unit mesh is scaled by `scale`
         total_area += share.back();
     }
     for (size_t k = 0; k < in.runs.size(); ++k) {
