@@ -7,6 +7,11 @@
 
 namespace madcones::app {
 
+// "1 cone", "8 cones"; "1 vertex", "2 vertices".
+inline std::string plural(size_t n, const char* noun, const char* nouns = nullptr) {
+    return std::to_string(n) + " " + (n == 1 ? noun : nouns ? nouns : std::string(noun) + "s");
+}
+
 inline std::string join(const std::vector<std::string>& v) {
     std::string s;
     for (const auto& x : v) {

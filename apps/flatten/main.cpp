@@ -10,6 +10,7 @@
 #include <map>
 #include <numbers>
 
+#include "apps/common/cli_util.hpp"
 #include "apps/common/flattening_report.hpp"
 #include "apps/common/interrupts.hpp"
 #include "apps/common/json_writer.hpp"
@@ -26,6 +27,7 @@
 #include "problems/flattening/scale_factor.hpp"
 
 using namespace madcones;
+using madcones::app::plural;
 
 namespace {
 
@@ -37,10 +39,6 @@ struct Options {
     std::string mesh, cones, output;
     bool one_based = false, json = false, quiet = false, pictures = true;
 };
-
-std::string plural(size_t n, const char* noun, const char* nouns = nullptr) {
-    return std::to_string(n) + " " + (n == 1 ? noun : nouns ? nouns : std::string(noun) + "s");
-}
 
 int run(const Options& o, const std::string& command_line) {
     io::MeshReadReport report;
@@ -100,9 +98,7 @@ int run(const Options& o, const std::string& command_line) {
     if (!o.output.empty()) {
         const app::InterruptWatch interrupts;  // from here a Ctrl-C removes the staged files
         io::OutputSet out;
-        std::vector<std::array<int, 2>> seams;
-        for (int e = 0; e < topology.num_edges(); ++e)
-            if (flattening->layout.cut.cut[e]) seams.push_back({topology.edges()[e].v0, topology.edges()[e].v1});
+        const auto seams = flattening->layout.cut.seams(topology);
         const auto obj = out.stage(o.output + ".uv.obj");
         io::write_uv_obj(obj, {mesh, flattening->layout.cut.corner_wedge, flattening->layout.uv, seams,
                                "flattening of " + o.mesh + " with the cones of " + o.cones + ", written by madcones-flatten " +

@@ -101,9 +101,7 @@ std::optional<Atlas> uv_atlas(const ResultFilesInput& in) {
         a.uv.middleRows(offset, nw) = uv;
         for (size_t t = 0; t < run->triangle.size(); ++t)
             for (int k = 0; k < 3; ++k) a.corner_uv[3 * run->triangle[t] + k] = offset + layout.cut.corner_wedge[3 * t + k];
-        const auto& edges = run->topology->edges();
-        for (int e = 0; e < run->topology->num_edges(); ++e)
-            if (layout.cut.cut[e]) a.seams.push_back({run->vertex[edges[e].v0], run->vertex[edges[e].v1]});
+        for (const auto& [v0, v1] : layout.cut.seams(*run->topology)) a.seams.push_back({run->vertex[v0], run->vertex[v1]});
         offset += nw;
     }
     return a;

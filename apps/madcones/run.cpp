@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "apps/madcones/component_run.hpp"
+#include "apps/common/cli_util.hpp"
 #include "apps/common/flattening_report.hpp"
 #include "apps/common/json_writer.hpp"
 #include "apps/madcones/option_table.hpp"
@@ -32,10 +33,6 @@ struct Selection {
     std::string dropped_note;                         // for the summary's mesh line
 };
 
-// "1 cone", "8 cones"; "1 vertex", "2 vertices".
-std::string plural(size_t n, const char* noun, const char* nouns = nullptr) {
-    return std::to_string(n) + " " + (n == 1 ? noun : nouns ? nouns : std::string(noun) + "s");
-}
 
 std::string angles(const problems::ConeConfiguration& k) {
     char buf[96];

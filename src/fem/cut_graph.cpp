@@ -31,6 +31,14 @@ int other_end(const Edge& e, int v) { return e.v0 == v ? e.v1 : e.v0; }
 
 }  // namespace
 
+std::vector<std::array<int, 2>> CutGraph::seams(const Topology& topology) const {
+    std::vector<std::array<int, 2>> out;
+    out.reserve(static_cast<size_t>(num_cut_edges));
+    for (int e = 0; e < topology.num_edges(); ++e)
+        if (cut[e]) out.push_back({topology.edges()[e].v0, topology.edges()[e].v1});
+    return out;
+}
+
 Triangles CutGraph::cut_triangles() const {
     const int num_triangles = static_cast<int>(corner_wedge.size()) / 3;
     Triangles T(num_triangles, 3);

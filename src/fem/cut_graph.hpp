@@ -19,6 +19,7 @@
 // Wedges: cutting splits a vertex into the sectors of its triangle fan between consecutive
 // cut (or boundary) edges. Each triangle corner belongs to one wedge; the cut mesh has one
 // vertex per wedge (the `vt` of a UV layout).
+#include <array>
 #include <vector>
 
 #include "fem/surface_mesh.hpp"
@@ -34,6 +35,8 @@ struct CutGraph {
     int num_wedges() const { return static_cast<int>(wedge_vertex.size()); }
     // The cut mesh: triangle t with corner c at wedge corner_wedge[3t + c].
     Triangles cut_triangles() const;
+    // The cut edges as vertex pairs (v0 < v1) of the mesh `topology` describes, in edge order.
+    std::vector<std::array<int, 2>> seams(const Topology& topology) const;
 };
 
 // Throws std::invalid_argument if the mesh is not a connected orientable manifold, or if a

@@ -13,10 +13,10 @@ void write_flattening_group(io::Hdf5File& f, const Flattening& fl, const fem::To
     f.set_attribute("/flattening/uv_vertex", "description", "vertex of /mesh each UV vertex belongs to");
     f.write_dataset("/flattening/corner_uv", std::span<const int>(cut.corner_wedge), {static_cast<size_t>(faces), 3});
     f.set_attribute("/flattening/corner_uv", "description", "UV vertex of each corner of /mesh/triangles (same shape)");
-    std::vector<int> seams;
-    for (int e = 0; e < topology.num_edges(); ++e)
-        if (cut.cut[e]) seams.insert(seams.end(), {topology.edges()[e].v0, topology.edges()[e].v1});
-    f.write_dataset("/flattening/seam_edges", std::span<const int>(seams), {seams.size() / 2, 2});
+    const auto pairs = cut.seams(topology);
+    std::vector<int> seams;  // row-major s × 2
+    for (const auto& [v0, v1] : pairs) seams.insert(seams.end(), {v0, v1});
+    f.write_dataset("/flattening/seam_edges", std::span<const int>(seams), {pairs.size(), 2});
     f.set_attribute("/flattening/seam_edges", "description", "the cut: mesh edges (vertex pairs of /mesh) the layout opens");
     f.write_dataset("/flattening/boundary", fl.layout.boundary_wedges);
     f.set_attribute("/flattening/boundary", "description", "the layout's boundary, UV vertices counter-clockwise");
