@@ -1,5 +1,7 @@
 #include "fem/cut_graph.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 #include <stdexcept>
@@ -29,6 +31,177 @@ struct VertexEdges {
 
 int other_end(const Edge& e, int v) { return e.v0 == v ? e.v1 : e.v0; }
 
+int corner_of(const SurfaceMesh& mesh, int t, int v) {
+    for (int c = 0; c < 3; ++c)
+        if (mesh.triangles(t, c) == v) return c;
+    return -1;
+}
+
+// Step 4 of make_cut_graph: glues back dangling cut edges, a leaf at a time, at vertices
+// that `keep` does not mark. `degree`: cut and boundary edges per vertex, kept up to date.
+void prune(const Topology& topology, const VertexEdges& incident, const std::vector<char>& keep, std::vector<int>& degree,
+           std::vector<char>& cut) {
+    std::vector<int> leaves;
+    for (int v = 0; v < topology.num_vertices(); ++v)
+        if (degree[v] == 1 && !keep[v]) leaves.push_back(v);
+    while (!leaves.empty()) {
+        const int v = leaves.back();
+        leaves.pop_back();
+        if (degree[v] != 1) continue;
+        for (int k = incident.offset[v]; k < incident.offset[v + 1]; ++k) {
+            const int e = incident.edge[k];
+            if (!cut[e]) continue;
+            cut[e] = 0;
+            const int w = other_end(topology.edges()[e], v);
+            --degree[v];
+            if (--degree[w] == 1 && !keep[w]) leaves.push_back(w);
+            break;
+        }
+    }
+}
+
+// Whether the triangles stay connected across the uncut interior edges (the cut leaves one
+// piece); `side` gets the piece of triangle `from`.
+bool one_piece(const Topology& topology, const std::vector<char>& cut, int from, std::vector<char>& side) {
+    const int f = topology.num_triangles();
+    side.assign(f, 0);
+    std::vector<int> stack{from};
+    side[from] = 1;
+    int reached = 1;
+    while (!stack.empty()) {
+        const int t = stack.back();
+        stack.pop_back();
+        for (int c = 0; c < 3; ++c) {
+            const int e = topology.triangle_edge(t, c);
+            if (cut[e]) continue;
+            for (int s : topology.edge_triangles(e))
+                if (!side[s]) side[s] = 1, ++reached, stack.push_back(s);
+        }
+    }
+    return reached == f;
+}
+
+// Step 5 of make_cut_graph (cut_graph.hpp, WedgeLimit): cuts edge e = (v, w) inside a wedge
+// of v, keeping the cut mesh a disc. If w is off the cut, e is a slit and nothing else
+// changes. If w is on the cut (or the boundary), e closes a loop that would cut the disc in
+// two: a cut edge on that loop (its two triangles in different pieces), the nearest to w
+// along the cut, is glued back instead, so the cut passing by v is rerouted through it, and
+// what dangles is pruned. Returns false, changing nothing, if no such edge can go (gluing
+// it would take a kept vertex off the cut, or it is `pinned`: a wedge split already made).
+bool cut_inside_wedge(const Topology& topology, const VertexEdges& incident, int e, int w, const std::vector<char>& pinned,
+                      std::vector<char>& keep, std::vector<int>& degree, std::vector<char>& cut) {
+    const Edge& edge = topology.edges()[e];
+    cut[e] = 1;
+    std::vector<char> side;
+    if (!one_piece(topology, cut, topology.edge_triangles(e)[0], side)) {
+        // The crossing cut edge nearest w along the disc's boundary (cut and boundary edges,
+        // breadth first), whose removal leaves every kept vertex on the cut.
+        int rejoin = -1;
+        std::vector<int> frontier{w};
+        std::vector<char> seen_vertex(topology.num_vertices(), 0), seen_edge(topology.num_edges(), 0);
+        seen_vertex[w] = 1;
+        seen_edge[e] = 1;
+        for (size_t head = 0; head < frontier.size() && rejoin < 0; ++head) {
+            const int x = frontier[head];
+            for (int k = incident.offset[x]; k < incident.offset[x + 1] && rejoin < 0; ++k) {
+                const int g = incident.edge[k];
+                const bool on_boundary = topology.edge_triangles(g).size() == 1;
+                if ((!cut[g] && !on_boundary) || seen_edge[g]) continue;
+                seen_edge[g] = 1;
+                const Edge& ge = topology.edges()[g];
+                if (!on_boundary) {
+                    const bool crosses = side[topology.edge_triangles(g)[0]] != side[topology.edge_triangles(g)[1]];
+                    const bool strands = (keep[ge.v0] && degree[ge.v0] == 1) || (keep[ge.v1] && degree[ge.v1] == 1);
+                    if (crosses && !strands && !pinned[g]) rejoin = g;
+                }
+                const int y = other_end(ge, x);
+                if (!seen_vertex[y]) seen_vertex[y] = 1, frontier.push_back(y);
+            }
+        }
+        if (rejoin < 0) {
+            cut[e] = 0;
+            return false;
+        }
+        cut[rejoin] = 0;
+        --degree[topology.edges()[rejoin].v0];
+        --degree[topology.edges()[rejoin].v1];
+    } else {
+        keep[w] = 1;  // the slit's far end, which pruning must not glue back
+    }
+    ++degree[edge.v0];
+    ++degree[edge.v1];
+    prune(topology, incident, keep, degree, cut);
+    return true;
+}
+
+void add_slits(const SurfaceMesh& mesh, const Topology& topology, const VertexEdges& incident, const WedgeLimit& limit,
+               std::vector<char>& keep, std::vector<int>& degree, std::vector<char>& cut) {
+    const int n = topology.num_vertices();
+    if (limit.corner_angle.size() != 3 * static_cast<size_t>(topology.num_triangles()))
+        throw std::invalid_argument("cut graph: one wedge-limit angle per triangle corner needed");
+    std::vector<double> angle_sum(n, 0.0);
+    for (int t = 0; t < topology.num_triangles(); ++t)
+        for (int c = 0; c < 3; ++c) angle_sum[mesh.triangles(t, c)] += limit.corner_angle[3 * t + c];
+    // A slit's far end is not split in turn: its one wedge is the whole fan of a vertex that
+    // needed no cut, and slits from it would chain across the mesh.
+    const std::vector<char> kept_before = keep;
+    // The edges around a vertex split here: a later reroute must not glue back a cut that
+    // splits its wedges.
+    std::vector<char> pinned(topology.num_edges(), 0);
+    for (int v = 0; v < n; ++v) {
+        if (topology.is_boundary_vertex(v) || degree[v] == 0 || (keep[v] && !kept_before[v])) continue;
+        // v's fan in order: fan_triangle[i] lies between fan_edge[i] and fan_edge[i + 1],
+        // starting at a cut edge.
+        int first = -1;
+        for (int k = incident.offset[v]; k < incident.offset[v + 1] && first < 0; ++k)
+            if (cut[incident.edge[k]]) first = incident.edge[k];
+        std::vector<int> fan_edge, fan_triangle;
+        int e = first, t = topology.edge_triangles(first)[0];
+        const int valence = incident.offset[v + 1] - incident.offset[v];
+        do {
+            fan_edge.push_back(e);
+            fan_triangle.push_back(t);
+            const int c = corner_of(mesh, t, v);
+            const int e1 = topology.triangle_edge(t, (c + 1) % 3), e2 = topology.triangle_edge(t, (c + 2) % 3);
+            e = e1 == e ? e2 : e1;
+            const auto& both = topology.edge_triangles(e);
+            t = both[0] == t ? both[1] : both[0];
+        } while (e != first && static_cast<int>(fan_edge.size()) <= valence);
+        const int size = static_cast<int>(fan_edge.size());
+        // before[i]: the fan's angle from fan_edge[0] to fan_edge[i].
+        std::vector<double> before(size + 1, 0.0);
+        for (int i = 0; i < size; ++i)
+            before[i + 1] = before[i] + limit.corner_angle[3 * fan_triangle[i] + corner_of(mesh, fan_triangle[i], v)];
+        // Bisect the wedge of fan triangles [start, end) at the edge nearest its middle angle
+        // that can be cut (cut_inside_wedge), while it is too wide.
+        auto split = [&](auto&& self, int start, int end) -> void {
+            const double wedge = before[end] - before[start];
+            const bool too_wide = wedge > limit.max_angle || (end - start > 1 && wedge > limit.max_mean_corner_angle * (end - start));
+            if (!too_wide) return;
+            // Candidates nearest the middle first.
+            std::vector<int> order;
+            for (int i = start + 1; i < end; ++i) order.push_back(i);
+            std::sort(order.begin(), order.end(), [&](int a, int b) {
+                return std::abs(before[a] - before[start] - 0.5 * wedge) < std::abs(before[b] - before[start] - 0.5 * wedge);
+            });
+            for (int e : fan_edge) pinned[e] = 1;
+            for (int i : order) {
+                if (cut_inside_wedge(topology, incident, fan_edge[i], other_end(topology.edges()[fan_edge[i]], v), pinned, keep, degree, cut)) {
+                    self(self, start, i);
+                    self(self, i, end);
+                    return;
+                }
+            }
+        };
+        for (int start = 0; start < size;) {
+            int end = start + 1;  // the wedge: fan triangles start .. end − 1
+            while (end < size && !cut[fan_edge[end]]) ++end;
+            split(split, start, end);
+            start = end;
+        }
+    }
+}
+
 }  // namespace
 
 std::vector<std::array<int, 2>> CutGraph::seams(const Topology& topology) const {
@@ -47,7 +220,8 @@ Triangles CutGraph::cut_triangles() const {
     return T;
 }
 
-CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const std::vector<int>& required) {
+CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const std::vector<int>& required,
+                        const WedgeLimit* limit) {
     if (!topology.is_manifold() || !topology.is_orientable() || topology.num_components() != 1)
         throw std::invalid_argument("a cut graph needs a connected orientable manifold mesh");
     const int n = topology.num_vertices(), m = topology.num_edges(), f = topology.num_triangles();
@@ -116,23 +290,9 @@ CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const
     }
 
     // 4. Prune dangling cut edges at vertices that need no cut.
-    std::vector<int> leaves;
-    for (int v = 0; v < n; ++v)
-        if (degree[v] == 1 && !is_required[v]) leaves.push_back(v);
-    while (!leaves.empty()) {
-        const int v = leaves.back();
-        leaves.pop_back();
-        if (degree[v] != 1) continue;
-        for (int k = incident.offset[v]; k < incident.offset[v + 1]; ++k) {
-            const int e = incident.edge[k];
-            if (!out.cut[e]) continue;
-            out.cut[e] = 0;
-            const int w = other_end(topology.edges()[e], v);
-            --degree[v];
-            if (--degree[w] == 1 && !is_required[w]) leaves.push_back(w);
-            break;
-        }
-    }
+    std::vector<char> keep = is_required;
+    prune(topology, incident, keep, degree, out.cut);
+    if (limit) add_slits(mesh, topology, incident, *limit, keep, degree, out.cut);
     for (char c : out.cut) out.num_cut_edges += c;
 
     // Wedges: a vertex's corners in two triangles that share an uncut interior edge are one.

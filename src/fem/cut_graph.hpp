@@ -15,11 +15,15 @@
 //      edge) is glued back unless that vertex is required; the disc stays a disc.
 // What is left: each required vertex joined by shortest paths in T towards the root or the
 // boundary, plus the generators. Cuts are edges of the input mesh; nothing is remeshed.
+//   5. optionally (WedgeLimit), slits: a wedge of an interior vertex on the cut that would
+//      open wider than a limit in the flattened metric gets one-edge cuts ending at a vertex
+//      off the cut, which split it into narrower wedges (see WedgeLimit).
 //
 // Wedges: cutting splits a vertex into the sectors of its triangle fan between consecutive
 // cut (or boundary) edges. Each triangle corner belongs to one wedge; the cut mesh has one
 // vertex per wedge (the `vt` of a UV layout).
 #include <array>
+#include <limits>
 #include <vector>
 
 #include "fem/surface_mesh.hpp"
@@ -39,9 +43,29 @@ struct CutGraph {
     std::vector<std::array<int, 2>> seams(const Topology& topology) const;
 };
 
+// Why slits: the disc's boundary turns by π − α at a wedge of angle α. A strongly negative
+// cone (elephant's have angles up to 13.5 rad, more than two turns) on one cut edge has one
+// wedge wider than 2π, where the boundary curve winds over itself, and a harmonic extension
+// inside such a curve cannot wind with it (it lays the fan out one turn short). Split into
+// wedges below max_angle, every corner of the boundary curve is locally embedded. A slit's
+// far end is a wedge of angle 2π: a plain slit, which harmonic extension handles.
+struct WedgeLimit {
+    // Per triangle corner (index 3t + c), its angle in the flattened metric; a wedge's angle
+    // is the sum over its corners. (A layout that fixes the angle sums through a Laplacian,
+    // Σθ − (L u), knows each corner's share: L u is a sum over corners.)
+    std::vector<double> corner_angle;
+    double max_angle = 0;
+    // A wedge of several corners whose mean corner angle exceeds this is split too: its
+    // triangles are nearly flat at the vertex, which a harmonic extension cannot reproduce,
+    // while a wedge of one corner is a triangle whose three vertices lie on the boundary
+    // curve, laid out exactly as the curve prescribes.
+    double max_mean_corner_angle = std::numeric_limits<double>::infinity();
+};
+
 // Throws std::invalid_argument if the mesh is not a connected orientable manifold, or if a
 // required vertex is out of range. `required` may be empty (a disc needs no cut; a closed
 // genus-0 mesh then keeps no cut and is no disc: flattening needs a cone there anyway).
-CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const std::vector<int>& required);
+CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const std::vector<int>& required,
+                        const WedgeLimit* limit = nullptr);
 
 }  // namespace madcones::fem

@@ -2,7 +2,11 @@
 // genus 0–3 and with 0, 1, 3 and 7 boundary loops: the cut mesh must be one topological disc
 // with every required vertex on its boundary, and nothing dangling may be left uncut-able.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <filesystem>
+#include <numbers>
+
+#include "fem/geometry.hpp"
 
 #include "fem/cut_graph.hpp"
 #include "io/read_mesh.hpp"
@@ -27,8 +31,8 @@ std::vector<int> spread(int n, int count) {
     return v;
 }
 
-void check_disc(const fem::SurfaceMesh& mesh, const fem::Topology& topology, const std::vector<int>& required) {
-    const fem::CutGraph cut = fem::make_cut_graph(mesh, topology, required);
+// The cut mesh is one disc with every required vertex on its boundary.
+void check_is_disc(const fem::Topology& topology, const fem::CutGraph& cut, const std::vector<int>& required) {
     const fem::Topology disc(cut.cut_triangles(), cut.num_wedges());
     CHECK(disc.is_manifold());
     CHECK(disc.num_components() == 1);
@@ -37,10 +41,18 @@ void check_disc(const fem::SurfaceMesh& mesh, const fem::Topology& topology, con
     CHECK(disc.num_edges() == topology.num_edges() + cut.num_cut_edges);
     for (int w = 0; w < cut.num_wedges(); ++w) REQUIRE(cut.wedge_vertex[w] >= 0);
     // Every required vertex is on the disc's boundary (some wedge of it is).
-    std::vector<char> on_boundary(mesh.num_vertices(), 0);
+    std::vector<char> on_boundary(topology.num_vertices(), 0);
     for (int w = 0; w < cut.num_wedges(); ++w)
         if (disc.is_boundary_vertex(w)) on_boundary[cut.wedge_vertex[w]] = 1;
     for (int v : required) CHECK(on_boundary[v]);
+    // A cut edge is never a boundary edge.
+    for (int e = 0; e < topology.num_edges(); ++e)
+        if (cut.cut[e]) CHECK(topology.edge_triangles(e).size() == 2);
+}
+
+void check_disc(const fem::SurfaceMesh& mesh, const fem::Topology& topology, const std::vector<int>& required) {
+    const fem::CutGraph cut = fem::make_cut_graph(mesh, topology, required);
+    check_is_disc(topology, cut, required);
     // Pruned: a vertex with a single cut-or-boundary edge is a required one.
     std::vector<int> degree(mesh.num_vertices(), 0);
     for (int e = 0; e < topology.num_edges(); ++e)
@@ -50,9 +62,6 @@ void check_disc(const fem::SurfaceMesh& mesh, const fem::Topology& topology, con
     for (int v : required) is_required[v] = 1;
     for (int v = 0; v < mesh.num_vertices(); ++v)
         if (degree[v] == 1) CHECK(is_required[v]);
-    // A cut edge is never a boundary edge.
-    for (int e = 0; e < topology.num_edges(); ++e)
-        if (cut.cut[e]) CHECK(topology.edge_triangles(e).size() == 2);
 }
 
 }  // namespace
@@ -96,6 +105,67 @@ TEST_CASE("a disc needs no cut, and a sphere's cut joins its cones by a tree of 
         REQUIRE(cut.num_cut_edges > 0);
         // A simple path of k edges: k − 1 interior vertices with two wedges, the ends with one.
         CHECK(cut.num_wedges() == mesh.num_vertices() + cut.num_cut_edges - 1);
+    }
+}
+
+TEST_CASE("a wedge limit splits strong cones' wide wedges by slits or rerouted cuts, and the disc stays a disc", "[fem][cut]") {
+    // Corner angles as a layout would prescribe them: the input's, but at the required
+    // vertices 2.6 times their mean (about 16 rad around each, two and a half turns, 2.7 rad
+    // per corner at valence 6).
+    for (const char* name : {"cow.off", "knot1.off", "elephant.off", "head.off", "pig.off"}) {
+        INFO(name);
+        const fem::SurfaceMesh mesh = cgal_mesh(name);
+        const fem::Topology topology(mesh.triangles, mesh.num_vertices());
+        const fem::MeshGeometry geometry(mesh, topology);
+        std::vector<int> valence(mesh.num_vertices(), 0);
+        for (int k = 0; k < 3 * mesh.num_triangles(); ++k) ++valence[mesh.triangles(k / 3, k % 3)];
+        // Interior vertices of valence 6 or more (2.6 times the mean corner stays below π).
+        std::vector<int> required;
+        for (int v : spread(mesh.num_vertices(), 12))
+            if (!topology.is_boundary_vertex(v) && valence[v] >= 6) required.push_back(v);
+        std::vector<char> is_required(mesh.num_vertices(), 0);
+        for (int v : required) is_required[v] = 1;
+        fem::WedgeLimit limit;
+        limit.max_angle = 2 * std::numbers::pi;
+        limit.max_mean_corner_angle = 0.75 * std::numbers::pi;
+        for (int t = 0; t < mesh.num_triangles(); ++t)
+            for (int c = 0; c < 3; ++c) {
+                const int v = mesh.triangles(t, c);
+                limit.corner_angle.push_back(is_required[v] ? 2.6 * geometry.angle_sums()[v] / valence[v] : geometry.corner_angles()(t, c));
+            }
+        // Required vertices with a wedge wider than the limit (per_corner: a wedge of several
+        // corners above the mean-corner limit).
+        auto too_wide = [&](const fem::CutGraph& cut, bool per_corner) {
+            std::vector<double> angle(cut.num_wedges(), 0.0);
+            std::vector<int> corners(cut.num_wedges(), 0);
+            for (int k = 0; k < 3 * mesh.num_triangles(); ++k) angle[cut.corner_wedge[k]] += limit.corner_angle[k], ++corners[cut.corner_wedge[k]];
+            std::vector<char> wide(mesh.num_vertices(), 0);
+            for (int w = 0; w < cut.num_wedges(); ++w) {
+                const bool over = per_corner ? corners[w] > 1 && angle[w] > limit.max_mean_corner_angle * corners[w] : angle[w] > limit.max_angle;
+                if (is_required[cut.wedge_vertex[w]] && over) wide[cut.wedge_vertex[w]] = 1;
+            }
+            return static_cast<int>(std::count(wide.begin(), wide.end(), 1));
+        };
+        const fem::CutGraph plain = fem::make_cut_graph(mesh, topology, required);
+        const fem::CutGraph limited = fem::make_cut_graph(mesh, topology, required, &limit);
+        check_is_disc(topology, limited, required);
+        // Without the limit, every one of them has a wedge winding past a full turn.
+        CHECK(too_wide(plain, false) == static_cast<int>(required.size()));
+        CHECK(limited.num_cut_edges > plain.num_cut_edges);
+        // With it, none on the closed meshes. With boundary loops, a vertex whose neighbours all
+        // lie on the cut or the boundary can be left as it was (pig's vertex 409: every reroute
+        // would take a cone off the cut): at most one per mesh.
+        CHECK(too_wide(limited, false) <= (topology.is_closed() ? 0 : 1));
+        // The mean-corner limit is met as far as edges can be cut: measured, cow 6 → 0 vertices
+        // above it, knot1 10 → 1, elephant 8 → 0, head 9 → 2; pig, coarse between its seven
+        // holes, 6 → 4.
+        const int before = too_wide(plain, true), after = too_wide(limited, true);
+        INFO(before << " vertices above the mean-corner limit without the limit, " << after << " with it");
+        CHECK(before > 0);
+        if (topology.is_closed())
+            CHECK(2 * after <= before);
+        else
+            CHECK(after < before);
     }
 }
 

@@ -155,9 +155,11 @@ TEST_CASE("a disc without cones gets the plain conformal map: isometric boundary
 
 TEST_CASE("closed meshes of genus 0 to 3 and discs with several holes flatten with their default cones", "[flattening]") {
     // The meshes of the issue whose default final cones (λ = 0.5) give a valid layout (cow
-    // only after the repair of its folded legs); elephant and pig do not (doc/flattening.md §5
-    // explains why), and are not claimed.
-    for (const char* name : {"homer.off", "knot1.off", "eight.off", "lion-head.off", "mushroom.off", "head.off", "cow.off"}) {
+    // only after the repair of its folded legs; elephant only with its strongest cone's fan
+    // split into five wedges and their angles relieved, cone_layout.hpp); pig does not
+    // (doc/flattening.md §5 explains why), and is not claimed.
+    for (const char* name :
+         {"homer.off", "knot1.off", "eight.off", "lion-head.off", "mushroom.off", "head.off", "cow.off", "elephant.off"}) {
         INFO(name);
         check_valid(solve_and_flatten(test::load_cgal(name), "auto"));
     }

@@ -3,6 +3,7 @@
 
 #include <Eigen/CholmodSupport>
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -18,7 +19,64 @@ namespace {
 long long edge_key(int a, int b) { return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a; }
 
 
+// The shift s ≥ 0 for which Σ min(c_i + s, hi) = total (total < hi·n; bisection: the sum
+// is monotone in s).
+double capped_shift(const std::vector<double>& c, double hi, double total) {
+    auto sum = [&](double s) {
+        double out = 0;
+        for (double x : c) out += std::min(x + s, hi);
+        return out;
+    };
+    double a = 0, b = 2 * std::numbers::pi * static_cast<double>(c.size());
+    for (int it = 0; it < 200 && b - a > 1e-15; ++it) (sum(0.5 * (a + b)) < total ? a : b) = 0.5 * (a + b);
+    return 0.5 * (a + b);
+}
+
 }  // namespace
+
+std::vector<double> prescribed_corner_angles(const fem::MeshGeometry& geometry, const fem::Vector& u) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const int f = mesh.num_triangles();
+    const fem::CornerAngles& theta = geometry.corner_angles();
+    const fem::CornerAngles& cot = geometry.corner_cotangents();
+    std::vector<double> angle(3 * static_cast<size_t>(f));
+    for (int t = 0; t < f; ++t)
+        for (int c = 0; c < 3; ++c) {
+            const int ci = (c + 1) % 3, cj = (c + 2) % 3;
+            const double uv = u[mesh.triangles(t, c)], ui = u[mesh.triangles(t, ci)], uj = u[mesh.triangles(t, cj)];
+            angle[3 * t + c] = theta(t, c) - 0.5 * cot(t, cj) * (uv - ui) - 0.5 * cot(t, ci) * (uv - uj);
+        }
+    return angle;
+}
+
+bool relieve_overfull_wedges(const fem::MeshGeometry& geometry, const fem::CutGraph& cut, std::vector<double>& corner_angle) {
+    const fem::SurfaceMesh& mesh = geometry.mesh();
+    const int n = mesh.num_vertices(), nw = cut.num_wedges();
+    std::vector<double> wedge_angle(nw, 0.0);
+    std::vector<int> wedge_corners(nw, 0);
+    std::vector<std::vector<int>> corners(n);
+    for (int k = 0; k < 3 * mesh.num_triangles(); ++k) {
+        wedge_angle[cut.corner_wedge[k]] += corner_angle[k];
+        ++wedge_corners[cut.corner_wedge[k]];
+        corners[mesh.triangles(k / 3, k % 3)].push_back(k);
+    }
+    std::vector<char> overfull(n, 0);
+    for (int w = 0; w < nw; ++w)
+        if (wedge_angle[w] > kMaxCornerAngle * wedge_corners[w] && !geometry.topology().is_boundary_vertex(cut.wedge_vertex[w]))
+            overfull[cut.wedge_vertex[w]] = 1;
+    bool changed = false;
+    for (int v = 0; v < n; ++v) {
+        if (!overfull[v]) continue;
+        std::vector<double> c;
+        double total = 0;
+        for (int k : corners[v]) c.push_back(corner_angle[k]), total += corner_angle[k];
+        if (!(total < kMaxCornerAngle * static_cast<double>(c.size()))) continue;  // no fan can hold it
+        const double shift = capped_shift(c, kMaxCornerAngle, total);
+        for (size_t i = 0; i < c.size(); ++i) corner_angle[corners[v][i]] = std::min(c[i] + shift, kMaxCornerAngle);
+        changed = true;
+    }
+    return changed;
+}
 
 // The cotan Laplacian of the cut mesh in the scaled metric e^{(u_i+u_j)/2}ℓ_ij rather than
 // the input's: the coordinates of a flat metric's layout are discrete harmonic for its own
@@ -58,7 +116,13 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     const fem::SurfaceMesh& mesh = geometry.mesh();
     const fem::Topology& topology = geometry.topology();
     ConeLayout out;
-    out.cut = fem::make_cut_graph(mesh, topology, cones);
+    // No wedge wider than kMaxWedgeAngle in the scaled metric (fem::WedgeLimit).
+    fem::WedgeLimit limit;
+    limit.max_angle = kMaxWedgeAngle;
+    limit.max_mean_corner_angle = kMaxMeanCornerAngle;
+    limit.corner_angle = prescribed_corner_angles(geometry, u);
+    out.cut = fem::make_cut_graph(mesh, topology, cones, &limit);
+    if (relieve_overfull_wedges(geometry, out.cut, limit.corner_angle)) out.cut = fem::make_cut_graph(mesh, topology, cones, &limit);
     if (topology.is_closed() && out.cut.num_cut_edges == 0)
         throw std::invalid_argument("a closed surface of genus 0 needs at least two cones to be cut open");
 
@@ -79,12 +143,13 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     const std::vector<int>& loop = out.boundary_wedges;
     const int nb = static_cast<int>(loop.size());
 
-    // Turning angles of the scaled metric at the boundary wedges (they sum to 2π).
-    const fem::Vector Lu = disc_geometry.cotan_laplacian() * u_disc;
+    // Turning angles π − (wedge angle) at the boundary wedges (they sum to 2π).
+    fem::Vector wedge_angle = fem::Vector::Zero(nw);
+    for (int k = 0; k < 3 * mesh.num_triangles(); ++k) wedge_angle[out.cut.corner_wedge[k]] += limit.corner_angle[k];
     std::vector<double> direction(nb);
     double alpha = 0;
     for (int i = 0; i < nb; ++i) {
-        if (i > 0) alpha += (std::numbers::pi - disc_geometry.angle_sums()[loop[i]]) + Lu[loop[i]];
+        if (i > 0) alpha += std::numbers::pi - wedge_angle[loop[i]];
         direction[i] = alpha;
     }
 

@@ -23,6 +23,29 @@ inline double scaled_length(const fem::SurfaceMesh& mesh, const fem::Vector& u, 
     return std::exp(0.5 * (u[a] + u[b])) * (mesh.positions.row(a) - mesh.positions.row(b)).norm();
 }
 
+// The widest wedge (sector of a vertex between seams) a layout's cut leaves, in the scaled
+// metric; wider ones are split by slits (fem::WedgeLimit).
+inline constexpr double kMaxWedgeAngle = 2 * 3.14159265358979323846;
+// ... and the widest mean corner angle of a wedge of several corners (a cone so strong for
+// its valence that its triangles are nearly flat at it: elephant's 13.5 rad on five corners).
+inline constexpr double kMaxMeanCornerAngle = 0.75 * 3.14159265358979323846;
+
+// The angle each triangle corner gets in the layout (index 3t + c), from the log scale factor
+// u: the linearised model's share θ − ½cot θ_j (u_v − u_i) − ½cot θ_i (u_v − u_j) of the angle
+// Σθ_v − (L u)_v around v (corner (t, c) at v, between i and j). A wedge's angle, the sum over
+// its corners, sets the boundary curve's turning π − angle there.
+std::vector<double> prescribed_corner_angles(const fem::MeshGeometry& geometry, const fem::Vector& u);
+
+// Near a cone too strong for its valence the linearised shares leave a wedge that no fan of
+// its triangles can span: more than kMaxCornerAngle per corner (elephant's 13.5 rad cone on
+// five corners gives one corner alone 4.1 rad; a wedge of one corner is a triangle with all
+// three vertices on the boundary curve, flipped if its angle exceeds π). At every interior
+// vertex with such a wedge, the corners move by the least change (sum of squares) that keeps
+// their total, so the cone's angle, and caps each at kMaxCornerAngle. Returns whether any did
+// (the cut's slits may then go elsewhere).
+inline constexpr double kMaxCornerAngle = 0.95 * 3.14159265358979323846;
+bool relieve_overfull_wedges(const fem::MeshGeometry& geometry, const fem::CutGraph& cut, std::vector<double>& corner_angle);
+
 struct ConeLayout {
     fem::CutGraph cut;
     Eigen::MatrixX2d uv;               // per wedge
