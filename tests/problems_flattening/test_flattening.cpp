@@ -163,8 +163,9 @@ TEST_CASE("closed meshes of genus 0 to 3 and discs with several holes flatten wi
         INFO(name);
         check_valid(solve_and_flatten(test::load_cgal(name), "auto"));
     }
-    // bull: valid too, its angle sums within 4e-8 (its legs are shrunk by e^-24 in area, where
-    // the layout's round-off is a larger part of each triangle).
+    // bull: valid too, its angle sums within 1e-8 in the Release build (1e-7 asserted: its
+    // legs are shrunk by e^-24 in area, where the layout's round-off is a larger part of each
+    // triangle, and other builds round differently).
     const Solved bull = solve_and_flatten(test::load_cgal("bull.off"), "auto");
     CHECK(bull.flattening.stats.valid);
     CHECK(bull.flattening.stats.flipped == 0);
