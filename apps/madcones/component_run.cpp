@@ -89,6 +89,8 @@ void solve_component(ComponentRun& c, const RunOptions& o, const io::VertexNumbe
     opt.merge.energy_tolerance = o.merge_energy_tolerance;
     opt.reoptimize = o.reoptimize;
     opt.method = o.solver;
+    // pdap with --backend petsc: the one factorisation of A is MUMPS's, over the MPI ranks.
+    if (o.solver == "pdap" && c.backend == "petsc") opt.factorization = control::StateFactorization::petsc;
     c.budget_mode = o.max_rms_u || o.max_cones;
     if (!o.quiet) {
         std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, %s %g, backend %s\n", where.c_str(),

@@ -7,6 +7,7 @@
 #include "apps/common/cli_util.hpp"
 #include "apps/common/version_text.hpp"
 #include "apps/common/interrupts.hpp"
+#include "apps/common/mpi_rank.hpp"
 #include "apps/madcones/option_table.hpp"
 #include "apps/madcones/run.hpp"
 #include "control/backend_factory.hpp"
@@ -21,6 +22,7 @@ using app::PositiveFinite;
 
 int main(int argc, char** argv) {
     app::RunOptions o;
+    o.writes_files = app::report_from_rank_zero_only();
     for (int i = 0; i < argc; ++i) {
         if (i) o.command_line += ' ';
         o.command_line += argv[i];

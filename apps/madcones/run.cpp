@@ -448,7 +448,7 @@ int run(const RunOptions& o) {
     }
 
     std::vector<std::filesystem::path> files;
-    if (!o.output_prefix.empty()) {
+    if (!o.output_prefix.empty() && o.writes_files) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         files = write_result_files(ResultFilesInput{o, sel.mesh, *sel.numbering, runs, so_far, sel.components_in_file});
     }

@@ -11,6 +11,11 @@
 namespace madcones::app {
 
 struct RunOptions {
+    // This process writes the result files: false on the MPI ranks other than 0 of an
+    // `mpirun -n N madcones …` (every rank computes the same result, rank 0 writes it; the
+    // others still check the prefix and the input, so they fail exactly as rank 0 does and
+    // none waits alone in a collective call).
+    bool writes_files = true;
     std::string input;
     std::string output_prefix;  // empty: no files
     std::string variant = "auto";

@@ -2,8 +2,8 @@
 
 namespace madcones::control {
 
-ActivePointSession::ActivePointSession(const ControlProblem& problem, double gram_memory_bytes)
-    : data_(problem), op_(data_.A, data_.kernel), responses_(data_, op_, gram_memory_bytes) {}
+ActivePointSession::ActivePointSession(const ControlProblem& problem, double gram_memory_bytes, StateFactorization how)
+    : data_(problem), op_(data_.A, data_.kernel, how), responses_(data_, op_, gram_memory_bytes) {}
 
 bool ActivePointSession::serves(const ControlProblem& p) const {
     auto same = [](const Vector& a, const Vector& b) { return a.size() == b.size() && a == b; };

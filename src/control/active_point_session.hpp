@@ -15,8 +15,9 @@ namespace madcones::control {
 
 class ActivePointSession {
 public:
-    // Factorises A (StateOperator); throws as it does.
-    explicit ActivePointSession(const ControlProblem& problem, double gram_memory_bytes = 2e9);
+    // Factorises A (StateOperator, by `how`); throws as it does.
+    explicit ActivePointSession(const ControlProblem& problem, double gram_memory_bytes = 2e9,
+                                StateFactorization how = StateFactorization::cholmod);
     ActivePointSession(const ActivePointSession&) = delete;
     ActivePointSession& operator=(const ActivePointSession&) = delete;
 

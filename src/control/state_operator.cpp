@@ -1,5 +1,6 @@
 #include "control/state_operator.hpp"
 #include "control/cholmod_quiet.hpp"
+#include "control/petsc_state_factor.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -10,7 +11,15 @@ namespace {
 constexpr int kNestedDissectionRows = 100000;
 }  // namespace
 
-StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel) : kernel_(kernel) {
+StateOperator::~StateOperator() = default;
+StateOperator::StateOperator(StateOperator&&) noexcept = default;
+
+double StateOperator::factor_nonzeros() const {
+    if (petsc_) return petsc_->factor_nonzeros();
+    return cholesky_ ? cholesky_->cholmod().lnz : 0.0;
+}
+
+StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel, StateFactorization how) : kernel_(kernel) {
     SparseMatrix G = A;
     if (kernel_) {
         // Ground where z is largest: that equation is the best-conditioned one to drop.
@@ -21,6 +30,28 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
     }
     // The one symmetry tolerance of the engine (the low-rank backend requires symmetry too).
     symmetric_ = (G - SparseMatrix(G.transpose())).cwiseAbs().sum() <= 1e-12 * G.cwiseAbs().sum();
+    if (how == StateFactorization::petsc) {
+        // The failure of a Cholesky is collective (every rank factorises the same matrix),
+        // so every rank falls back to the LU together.
+        if (symmetric_) {
+            try {
+                petsc_ = std::make_unique<PetscStateFactor>(G, true);
+            } catch (const std::runtime_error&) {
+                symmetric_ = false;
+            }
+            ++factorizations_;
+        }
+        if (!petsc_) {
+            try {
+                petsc_ = std::make_unique<PetscStateFactor>(G, false);
+            } catch (const std::runtime_error&) {
+                throw std::runtime_error("the state operator is singular beyond its declared kernel");
+            }
+            ++factorizations_;
+        }
+        grounded_ = std::move(G);
+        return;
+    }
     if (symmetric_) {
         cholesky_ = std::make_unique<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>>();
         quiet_cholmod(*cholesky_);
@@ -64,6 +95,11 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
     balance(R);
     rhs_solves_ += static_cast<int>(R.cols());
     Eigen::MatrixXd X;
+    if (petsc_) {
+        X = petsc_->solve(R, false);
+        if (kernel_) X.row(ground_).setZero();
+        return X;
+    }
     if (cholesky_) {
         X = cholesky_->solve(R);
         if (cholesky_->info() != Eigen::Success || !X.allFinite()) {
@@ -80,7 +116,14 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
 Vector StateOperator::solve_transposed(Vector v) const { return solve_transposed_block(Eigen::MatrixXd(std::move(v))).col(0); }
 
 Eigen::MatrixXd StateOperator::solve_transposed_block(Eigen::MatrixXd V) const {
-    if (cholesky_) return solve_block(std::move(V));  // symmetric: the same factorisation
+    if (cholesky_ || (petsc_ && petsc_->cholesky())) return solve_block(std::move(V));  // symmetric: the same factorisation
+    if (petsc_) {
+        balance(V);
+        rhs_solves_ += static_cast<int>(V.cols());
+        Eigen::MatrixXd P = petsc_->solve(V, true);
+        if (kernel_) P.row(ground_).setZero();
+        return P;
+    }
     if (!lu_transposed_) {
         lu_transposed_ = std::make_unique<Eigen::SparseLU<SparseMatrix>>(SparseMatrix(grounded_.transpose()));
         ++factorizations_;

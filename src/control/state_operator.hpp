@@ -11,7 +11,9 @@
 //
 // CHOLMOD's Cholesky serves both solves when (grounded) A is symmetric positive definite
 // (every cone problem); otherwise two sparse LUs, of A and of Aᵀ (the transposed one only
-// when first needed).
+// when first needed). With StateFactorization::petsc, MUMPS through PETSc factorises A over
+// the ranks of PETSC_COMM_WORLD instead (petsc_state_factor.hpp: Cholesky, or LU if that
+// fails); every rank then calls every solve with the same data (collective).
 #include <Eigen/CholmodSupport>
 #include <Eigen/SparseLU>
 #include <memory>
@@ -21,10 +23,16 @@
 
 namespace madcones::control {
 
+enum class StateFactorization { cholmod, petsc };
+
+class PetscStateFactor;
+
 class StateOperator {
 public:
     // Throws std::runtime_error if A is singular beyond the declared kernel.
-    StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel);
+    StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel, StateFactorization how = StateFactorization::cholmod);
+    ~StateOperator();
+    StateOperator(StateOperator&&) noexcept;
 
     // u with A u = r (zᵀr must vanish up to round-off: its z-component is removed first).
     Vector solve(Vector r) const;
@@ -36,9 +44,11 @@ public:
 
     // A Cholesky factor (not an LU): what the low-rank backend requires.
     bool has_cholesky() const { return cholesky_ != nullptr; }
-    // CHOLMOD's nonzeros and flop count of the Cholesky factor (0 for an LU).
-    double factor_nonzeros() const { return cholesky_ ? cholesky_->cholmod().lnz : 0.0; }
+    // The factor's nonzeros (CHOLMOD's, or MUMPS's over all ranks) and CHOLMOD's flop count
+    // (0 for an Eigen LU; flops 0 for MUMPS).
+    double factor_nonzeros() const;
     double factor_flops() const { return cholesky_ ? cholesky_->cholmod().fl : 0.0; }
+    StateFactorization factorization() const { return petsc_ ? StateFactorization::petsc : StateFactorization::cholmod; }
 
     bool has_kernel() const { return kernel_.has_value(); }
     const Vector& kernel() const { return *kernel_; }
@@ -57,6 +67,7 @@ private:
     SparseMatrix grounded_;
     mutable std::unique_ptr<Eigen::CholmodDecomposition<SparseMatrix, Eigen::Lower>> cholesky_;
     mutable std::unique_ptr<Eigen::SparseLU<SparseMatrix>> lu_, lu_transposed_;
+    std::unique_ptr<PetscStateFactor> petsc_;
     mutable int factorizations_ = 0, rhs_solves_ = 0;
 };
 

@@ -43,3 +43,14 @@ add_test(NAME "ParaView opens the results .xdmf by every documented name"
                  $<TARGET_FILE:madcones> ${MADCONES_CGAL_MESHES} ${PROJECT_SOURCE_DIR})
 set_tests_properties("ParaView opens the results .xdmf by every documented name" PROPERTIES
                      LABELS app TIMEOUT 300 SKIP_RETURN_CODE 77)
+
+# madcones under mpirun -n 2 with --solver pdap --backend petsc (doc/distributed.md): the
+# serial optimum and cones, rank 0 alone writes and prints, bad input exits cleanly.
+if(NOT MPIEXEC_EXECUTABLE)
+  find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun REQUIRED)
+endif()
+add_test(NAME "madcones on two MPI ranks: the serial pdap optimum, one report, clean errors"
+         COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/mpi_two_ranks.py
+                 ${MPIEXEC_EXECUTABLE} $<TARGET_FILE:madcones> ${MADCONES_CGAL_MESHES})
+set_tests_properties("madcones on two MPI ranks: the serial pdap optimum, one report, clean errors" PROPERTIES
+  LABELS "app;petsc" TIMEOUT 600 PROCESSORS 2)

@@ -2,7 +2,7 @@
 # MPI ranks. Own main (main.cpp) instead of the shared test_main: PETSc must be initialised
 # before and finalised after the tests. Tests are registered by hand (not catch_discover_tests)
 # because one of them runs under mpirun.
-add_executable(test_control_petsc main.cpp test_petsc_backend.cpp)
+add_executable(test_control_petsc main.cpp test_petsc_backend.cpp test_petsc_state_factor.cpp)
 target_link_libraries(test_control_petsc PRIVATE control Catch2::Catch2)
 
 if(NOT MPIEXEC_EXECUTABLE)

@@ -28,6 +28,9 @@ struct ConeSolveOptions {
     // pdap: the factorisation and Gram cache to solve with and to extend (a λ path, budgets);
     // empty (or made for another problem): solve_cones makes its own for this solve.
     std::shared_ptr<control::ActivePointSession> session;
+    // pdap: who factorises A for the sessions made here (`petsc`: MUMPS over the MPI ranks,
+    // doc/distributed.md).
+    control::StateFactorization factorization = control::StateFactorization::cholmod;
 };
 
 // A cone set with the fields and energy it produces (every other control at its optimum).

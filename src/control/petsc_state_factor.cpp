@@ -1,0 +1,157 @@
+#include "control/petsc_state_factor.hpp"
+
+#include <petscmat.h>
+
+#include <stdexcept>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "control/petsc_session.hpp"
+
+namespace madcones::control {
+
+static_assert(std::is_same_v<PetscScalar, double> && std::is_same_v<PetscInt, int>,
+              "the PETSc state factorisation needs real double PETSc with 32-bit PetscInt");
+
+struct PetscStateFactor::Impl {
+    Mat matrix = nullptr, factor = nullptr;
+    PetscInt n = 0, row_begin = 0, row_end = 0;
+    std::vector<int> counts, offsets;  // owned rows per rank, and where they start
+
+    ~Impl() {
+        if (PetscSession::is_initialized()) {
+            MatDestroy(&factor);
+            MatDestroy(&matrix);
+        }
+    }
+
+    // Every rank's rows of the local column-major block `local` (rows × k) into all of X.
+    Eigen::MatrixXd gather(const double* local, PetscInt lda, int k) const {
+        const int mine = row_end - row_begin;
+        std::vector<double> packed(static_cast<size_t>(mine) * k);
+        for (int c = 0; c < k; ++c)
+            for (int i = 0; i < mine; ++i) packed[static_cast<size_t>(c) * mine + i] = local[static_cast<size_t>(c) * lda + i];
+        const int ranks = static_cast<int>(counts.size());
+        std::vector<int> recv_counts(ranks), displs(ranks);
+        for (int r = 0; r < ranks; ++r) recv_counts[r] = counts[r] * k, displs[r] = offsets[r] * k;
+        std::vector<double> all(static_cast<size_t>(n) * k);
+        MPI_Allgatherv(packed.data(), mine * k, MPI_DOUBLE, all.data(), recv_counts.data(), displs.data(), MPI_DOUBLE,
+                       PETSC_COMM_WORLD);
+        Eigen::MatrixXd X(n, k);
+        for (int r = 0; r < ranks; ++r)
+            for (int c = 0; c < k; ++c)
+                for (int i = 0; i < counts[r]; ++i) X(offsets[r] + i, c) = all[static_cast<size_t>(displs[r]) + c * counts[r] + i];
+        return X;
+    }
+};
+
+PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl_(std::make_unique<Impl>()) {
+    PetscSession::ensure_initialized();
+    Impl& s = *impl_;
+    const MPI_Comm comm = PETSC_COMM_WORLD;
+    s.n = static_cast<PetscInt>(A.rows());
+    MADCONES_PETSC_CHECK(MatCreate(comm, &s.matrix));
+    MADCONES_PETSC_CHECK(MatSetSizes(s.matrix, PETSC_DECIDE, PETSC_DECIDE, s.n, s.n));
+    MADCONES_PETSC_CHECK(MatSetType(s.matrix, MATAIJ));
+    MADCONES_PETSC_CHECK(MatSetUp(s.matrix));
+    MADCONES_PETSC_CHECK(MatGetOwnershipRange(s.matrix, &s.row_begin, &s.row_end));
+    int ranks = 1;
+    MPI_Comm_size(comm, &ranks);
+    s.counts.resize(ranks);
+    s.offsets.resize(ranks);
+    const int mine = s.row_end - s.row_begin;
+    MPI_Allgather(&mine, 1, MPI_INT, s.counts.data(), 1, MPI_INT, comm);
+    for (int r = 1; r < ranks; ++r) s.offsets[r] = s.offsets[r - 1] + s.counts[r - 1];
+
+    // Owned rows with exact preallocation (entries in the owned column block, and outside).
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = A;
+    std::vector<PetscInt> diag(mine, 0), off(mine, 0);
+    for (PetscInt i = s.row_begin; i < s.row_end; ++i)
+        for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(rows, i); it; ++it)
+            ++((it.col() >= s.row_begin && it.col() < s.row_end) ? diag : off)[i - s.row_begin];
+    MADCONES_PETSC_CHECK(MatXAIJSetPreallocation(s.matrix, 1, diag.data(), off.data(), nullptr, nullptr));
+    MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE));
+    for (PetscInt i = s.row_begin; i < s.row_end; ++i) {
+        const int begin = rows.outerIndexPtr()[i], count = rows.outerIndexPtr()[i + 1] - begin;
+        MADCONES_PETSC_CHECK(MatSetValues(s.matrix, 1, &i, count, rows.innerIndexPtr() + begin, rows.valuePtr() + begin, INSERT_VALUES));
+    }
+    MADCONES_PETSC_CHECK(MatAssemblyBegin(s.matrix, MAT_FINAL_ASSEMBLY));
+    MADCONES_PETSC_CHECK(MatAssemblyEnd(s.matrix, MAT_FINAL_ASSEMBLY));
+
+    cholesky_ = symmetric;
+    if (symmetric) {
+        MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_SYMMETRIC, PETSC_TRUE));
+        MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_SPD, PETSC_TRUE));
+    }
+    const MatFactorType type = symmetric ? MAT_FACTOR_CHOLESKY : MAT_FACTOR_LU;
+    MADCONES_PETSC_CHECK(MatGetFactor(s.matrix, MATSOLVERMUMPS, type, &s.factor));
+    MatFactorInfo info;
+    MADCONES_PETSC_CHECK(MatFactorInfoInitialize(&info));
+    if (symmetric) {
+        MADCONES_PETSC_CHECK(MatCholeskyFactorSymbolic(s.factor, s.matrix, nullptr, &info));
+        MADCONES_PETSC_CHECK(MatCholeskyFactorNumeric(s.factor, s.matrix, &info));
+    } else {
+        MADCONES_PETSC_CHECK(MatLUFactorSymbolic(s.factor, s.matrix, nullptr, nullptr, &info));
+        MADCONES_PETSC_CHECK(MatLUFactorNumeric(s.factor, s.matrix, &info));
+    }
+    MatFactorError error = MAT_FACTOR_NOERROR;
+    MADCONES_PETSC_CHECK(MatFactorGetError(s.factor, &error));
+    if (error != MAT_FACTOR_NOERROR)
+        throw std::runtime_error(std::string("MUMPS could not factorise the state operator (") +
+                                 (symmetric ? "Cholesky" : "LU") + ", PETSc MatFactorError " + std::to_string(error) + ")");
+    PetscInt entries = 0;
+    MADCONES_PETSC_CHECK(MatMumpsGetInfog(s.factor, 29, &entries));
+    factor_nonzeros_ = static_cast<double>(entries);
+}
+
+PetscStateFactor::~PetscStateFactor() = default;
+
+Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transposed) const {
+    const Impl& s = *impl_;
+    const int k = static_cast<int>(R.cols());
+    const int mine = s.row_end - s.row_begin;
+    const MPI_Comm comm = PETSC_COMM_WORLD;
+    if (cholesky_ || !transposed) {
+        // One MatMatSolve for the block (Aᵀ = A for the Cholesky).
+        Mat B = nullptr, X = nullptr;
+        MADCONES_PETSC_CHECK(MatCreateDense(comm, mine, PETSC_DECIDE, s.n, k, nullptr, &B));
+        double* b = nullptr;
+        PetscInt lda = 0;
+        MADCONES_PETSC_CHECK(MatDenseGetArrayWrite(B, &b));
+        MADCONES_PETSC_CHECK(MatDenseGetLDA(B, &lda));
+        for (int c = 0; c < k; ++c)
+            for (int i = 0; i < mine; ++i) b[static_cast<size_t>(c) * lda + i] = R(s.row_begin + i, c);
+        MADCONES_PETSC_CHECK(MatDenseRestoreArrayWrite(B, &b));
+        MADCONES_PETSC_CHECK(MatDuplicate(B, MAT_DO_NOT_COPY_VALUES, &X));
+        MADCONES_PETSC_CHECK(MatMatSolve(s.factor, B, X));
+        const double* x = nullptr;
+        MADCONES_PETSC_CHECK(MatDenseGetArrayRead(X, &x));
+        MADCONES_PETSC_CHECK(MatDenseGetLDA(X, &lda));
+        Eigen::MatrixXd out = s.gather(x, lda, k);
+        MADCONES_PETSC_CHECK(MatDenseRestoreArrayRead(X, &x));
+        MatDestroy(&X);
+        MatDestroy(&B);
+        return out;
+    }
+    // LU, transposed: column by column.
+    Vec b = nullptr, x = nullptr;
+    MADCONES_PETSC_CHECK(MatCreateVecs(s.matrix, &x, &b));
+    std::vector<double> local(static_cast<size_t>(mine) * k);
+    for (int c = 0; c < k; ++c) {
+        double* bb = nullptr;
+        MADCONES_PETSC_CHECK(VecGetArrayWrite(b, &bb));
+        for (int i = 0; i < mine; ++i) bb[i] = R(s.row_begin + i, c);
+        MADCONES_PETSC_CHECK(VecRestoreArrayWrite(b, &bb));
+        MADCONES_PETSC_CHECK(MatSolveTranspose(s.factor, b, x));
+        const double* xx = nullptr;
+        MADCONES_PETSC_CHECK(VecGetArrayRead(x, &xx));
+        for (int i = 0; i < mine; ++i) local[static_cast<size_t>(c) * mine + i] = xx[i];
+        MADCONES_PETSC_CHECK(VecRestoreArrayRead(x, &xx));
+    }
+    VecDestroy(&b);
+    VecDestroy(&x);
+    return s.gather(local.data(), mine, k);
+}
+
+}  // namespace madcones::control

@@ -1,0 +1,84 @@
+#!/usr/bin/python3
+"""madcones under `mpirun -n 2` (doc/distributed.md): the active-point solver with the state
+operator factorised by MUMPS over two ranks gives the serial solve's objective (to 1e-9
+relative) and cones, one JSON document and one copy of every message, a results file whose
+datasets equal the serial run's; bad input and bad options exit non-zero with one error line
+and no files, never a hang.
+
+Usage: mpi_two_ranks.py MPIEXEC MADCONES CGAL_MESH_DIR"""
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+import h5py
+import numpy as np
+
+mpiexec, madcones, meshes = sys.argv[1:4]
+env = dict(os.environ, OMPI_ALLOW_RUN_AS_ROOT="1", OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMP_NUM_THREADS="1")
+errors = []
+
+
+def check(cond, what):
+    if not cond:
+        errors.append(what)
+        print("FAILED:", what)
+
+
+def run(args, ranks=None, timeout=240):
+    cmd = ([mpiexec, "-n", str(ranks), "--oversubscribe"] if ranks else []) + [madcones] + args
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=timeout)
+    return p.returncode, p.stdout, p.stderr
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    for name in ["cow.off", "mushroom.off"]:
+        mesh = os.path.join(meshes, name)
+        stem = name.split(".")[0]
+        rc_s, out_s, err_s = run([mesh, "--solver", "pdap", "--json", "-q", "--output", f"{tmp}/s-{stem}"])
+        rc_p, out_p, err_p = run([mesh, "--solver", "pdap", "--backend", "petsc", "--json", "-q", "--output",
+                                  f"{tmp}/p-{stem}"], ranks=2)
+        check(rc_s == 0 and rc_p == 0, f"{name}: exit statuses {rc_s} (serial), {rc_p} (2 ranks): {err_p[-400:]}")
+        if rc_s or rc_p:
+            continue
+        s, p = json.loads(out_s), json.loads(out_p)  # one JSON document on stdout, rank 1 silent
+        check("MUMPS" in p["backend"], f"{name}: the 2-rank run's backend is {p['backend']!r}, not MUMPS's")
+        rel = abs(s["objective"] - p["objective"]) / abs(s["objective"])
+        check(rel <= 1e-9, f"{name}: objective {p['objective']} on 2 ranks, {s['objective']} serially (relative {rel:.1e})")
+        sc, pc = s["final_cones"], p["final_cones"]
+        check([c["vertex"] for c in sc] == [c["vertex"] for c in pc], f"{name}: different final cones")
+        check(all(abs(a["angle"] - b["angle"]) <= 1e-9 for a, b in zip(sc, pc)), f"{name}: final cone angles differ")
+        # Every warning once (cow.off warns about a duplicated vertex it keeps).
+        lines = [l for l in err_p.splitlines() if l.startswith("madcones")]
+        check(len(lines) == len(set(lines)), f"{name}: repeated messages from several ranks: {lines}")
+        with h5py.File(f"{tmp}/s-{stem}.h5") as fs, h5py.File(f"{tmp}/p-{stem}.h5") as fp:
+            for ds in ["fields/final_log_scale_factor", "fields/final_mu", "cones/final", "mesh/positions"]:
+                a, b = np.asarray(fs[ds][()]), np.asarray(fp[ds][()])
+                if a.dtype.names:  # compound (cones): compare field by field
+                    same = a.shape == b.shape and all(np.allclose(a[f], b[f], rtol=0, atol=1e-9) for f in a.dtype.names)
+                else:
+                    same = a.shape == b.shape and np.allclose(a, b, rtol=0, atol=1e-9 * max(1.0, np.abs(a).max()))
+                check(same, f"{name}: /{ds} differs between the serial and the 2-rank results file")
+
+    # Bad input under MPI: non-zero on every rank (mpirun's status), one error line, no files.
+    bad = os.path.join(tmp, "truncated.off")
+    with open(bad, "w") as f:
+        f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
+    for what, args in [("a missing file", [os.path.join(tmp, "absent.off")]),
+                       ("a truncated file", [bad]),
+                       ("a bad option", [os.path.join(meshes, "cow.off"), "--lambda", "-1"])]:
+        out_dir = os.path.join(tmp, "bad-" + what.replace(" ", "-"))
+        try:
+            rc, out, err = run(args + ["--solver", "pdap", "--backend", "petsc", "--output", f"{out_dir}/x"], ranks=2,
+                               timeout=120)
+        except subprocess.TimeoutExpired:
+            check(False, f"{what}: mpirun -n 2 hung")
+            continue
+        check(rc != 0, f"{what}: exit status 0 under mpirun -n 2")
+        errs = [l for l in err.splitlines() if l.startswith("madcones: error")]
+        check(len(errs) == 1, f"{what}: {len(errs)} error lines under mpirun -n 2 (want 1): {errs}")
+        check(not os.path.exists(out_dir) or not os.listdir(out_dir), f"{what}: files written under mpirun -n 2")
+
+print("mpi_two_ranks:", "ok" if not errors else f"{len(errors)} failures")
+sys.exit(1 if errors else 0)

@@ -1,0 +1,125 @@
+// The state operator factorised by MUMPS over the ranks (StateFactorization::petsc,
+// control/petsc_state_factor.hpp) against CHOLMOD / Eigen's LU, serially and (in the
+// control_petsc_mpi2 ctest) on 2 ranks: a grounded singular Laplacian (Cholesky, with a
+// kernel), a non-symmetric operator (LU, transposed solves), and the active-point solver on it.
+#include <catch2/catch.hpp>
+#include <petscsys.h>
+
+#include <cmath>
+#include <cstdint>
+#include <numbers>
+#include <vector>
+
+#include "control/active_point.hpp"
+#include "control/active_point_session.hpp"
+#include "control/petsc_session.hpp"
+#include "control/regularizer.hpp"
+#include "control/state_operator.hpp"
+
+using namespace madcones::control;
+
+namespace {
+
+// Closed ring Laplacian with varying conductances (kernel: the constants).
+SparseMatrix ring(int n, double skew = 0) {
+    std::vector<Eigen::Triplet<double>> t;
+    for (int e = 0; e < n; ++e) {
+        const int i = e, j = (e + 1) % n;
+        const double c = 1.0 + 0.3 * std::sin(2.0 * std::numbers::pi * (e + 0.5) / n);
+        t.emplace_back(i, i, c + skew);
+        t.emplace_back(j, j, c);
+        t.emplace_back(i, j, -c - skew);  // skew ≠ 0: not symmetric, no kernel
+        t.emplace_back(j, i, -c);
+    }
+    SparseMatrix A(n, n);
+    A.setFromTriplets(t.begin(), t.end());
+    return A;
+}
+
+Eigen::MatrixXd balanced_rhs(int n, int k) {
+    Eigen::MatrixXd R(n, k);
+    for (int c = 0; c < k; ++c)
+        for (int i = 0; i < n; ++i) R(i, c) = std::cos(0.37 * (c + 1) * i) + 0.1 * c;
+    R.rowwise() -= R.colwise().mean();
+    return R;
+}
+
+// Every rank holds the same bits (the gathered solution is what the replicated engine uses).
+bool same_on_all_ranks(const Eigen::MatrixXd& X) {
+    std::uint64_t h = 1469598103934665603ull;
+    const auto* bytes = reinterpret_cast<const unsigned char*>(X.data());
+    for (std::size_t k = 0; k < sizeof(double) * static_cast<std::size_t>(X.size()); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
+    std::uint64_t lo = 0, hi = 0;
+    MPI_Allreduce(&h, &lo, 1, MPI_UINT64_T, MPI_MIN, PETSC_COMM_WORLD);
+    MPI_Allreduce(&h, &hi, 1, MPI_UINT64_T, MPI_MAX, PETSC_COMM_WORLD);
+    return lo == hi;
+}
+
+}  // namespace
+
+TEST_CASE("petsc state operator: MUMPS Cholesky of a grounded singular Laplacian solves as CHOLMOD does", "[petsc]") {
+    const int n = 400;
+    const SparseMatrix A = ring(n);
+    const Vector z = Vector::Ones(n);
+    const StateOperator serial(A, z), mumps(A, z, StateFactorization::petsc);
+    CHECK(mumps.factorization() == StateFactorization::petsc);
+    CHECK(mumps.symmetric());
+    CHECK(mumps.factor_nonzeros() > 0);
+    const Eigen::MatrixXd R = balanced_rhs(n, 5);
+    const Eigen::MatrixXd X = mumps.solve_block(R), Y = serial.solve_block(R);
+    CHECK((X - Y).norm() <= 1e-10 * Y.norm());
+    CHECK((A * X - R).norm() <= 1e-10 * R.norm());  // balanced right-hand sides: exact solutions
+    CHECK(X.row(mumps.ground()).norm() == 0.0);
+    CHECK((mumps.solve_transposed_block(R) - X).norm() == 0.0);  // the same factorisation
+    CHECK(same_on_all_ranks(X));
+    const Vector x1 = mumps.solve(R.col(1)), y1 = serial.solve(R.col(1));  // a single column too
+    CHECK((x1 - y1).norm() <= 1e-10 * y1.norm());
+    // An unbalanced right-hand side: both remove its component along the kernel first.
+    const Vector r = Vector::LinSpaced(n, 0.0, 1.0);
+    CHECK((mumps.solve(r) - serial.solve(r)).norm() <= 1e-10 * serial.solve(r).norm());
+    CHECK(mumps.rhs_solves() == 12);
+    CHECK(mumps.factorizations() == 1);
+}
+
+TEST_CASE("petsc state operator: a non-symmetric operator gets a MUMPS LU, transposed solves included", "[petsc]") {
+    const int n = 300;
+    SparseMatrix A = ring(n, 0.2);
+    for (int i = 0; i < n; ++i) A.coeffRef(i, i) += 0.5;  // regular
+    const StateOperator mumps(A, std::nullopt, StateFactorization::petsc);
+    CHECK_FALSE(mumps.symmetric());
+    const Eigen::MatrixXd R = balanced_rhs(n, 3);
+    const Eigen::MatrixXd X = mumps.solve_block(R), P = mumps.solve_transposed_block(R);
+    CHECK((A * X - R).norm() <= 1e-10 * R.norm());
+    CHECK((SparseMatrix(A.transpose()) * P - R).norm() <= 1e-10 * R.norm());
+    CHECK((X - P).norm() > 1e-6 * X.norm());  // really the other system
+    CHECK(same_on_all_ranks(X));
+    CHECK(same_on_all_ranks(P));
+}
+
+TEST_CASE("petsc state operator: the active-point solver with MUMPS reaches CHOLMOD's optimum", "[petsc]") {
+    // A closed ring with sources of both signs and a net mass (the kernel balance is active).
+    const int n = 200;
+    ControlProblem p;
+    p.A = ring(n) * static_cast<double>(n);  // conductances / h, h = 1/n
+    p.W = Vector::Constant(n, 1.0 / n);
+    p.f.resize(n);
+    for (int i = 0; i < n; ++i)
+        p.f[i] = (0.8 * std::cos(2 * std::numbers::pi * i / n) + 0.3 * std::sin(6 * std::numbers::pi * i / n)) / n;
+    p.f[n / 7] += 0.2;
+    p.f[n / 2] -= 0.1;
+    p.f[(4 * n) / 5] += 0.15;
+    p.kernel = Vector::Ones(n);
+    p.regularizer = std::make_shared<WeightedMeasureNorm>(3e-4, Vector::Ones(n));
+    ActivePointSession cholmod(p), mumps(p, 2e9, StateFactorization::petsc);
+    const SolveResult a = solve_active_point(p, {}, {}, &cholmod), b = solve_active_point(p, {}, {}, &mumps);
+    REQUIRE(a.converged);
+    REQUIRE(b.converged);
+    int atoms = 0;
+    for (int i = 0; i < n; ++i) atoms += a.mu[i] != 0.0;
+    CHECK(atoms > 1);  // a sparse optimum with several atoms
+    CHECK(atoms < n / 4);
+    CHECK(std::abs(a.certificate.primal - b.certificate.primal) <= 1e-12 * std::abs(a.certificate.primal));
+    CHECK((a.mu - b.mu).lpNorm<Eigen::Infinity>() <= 1e-9 * a.mu.lpNorm<Eigen::Infinity>());
+    CHECK(b.backend.find("MUMPS") != std::string::npos);
+    CHECK(same_on_all_ranks(Eigen::MatrixXd(b.mu)));
+}
