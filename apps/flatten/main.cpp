@@ -13,6 +13,7 @@
 #include "apps/common/cli_util.hpp"
 #include "apps/common/flattening_report.hpp"
 #include "apps/common/interrupts.hpp"
+#include "apps/common/mpi_rank.hpp"
 #include "apps/common/json_writer.hpp"
 #include "apps/common/uv_pictures.hpp"
 #include "apps/common/version_text.hpp"
@@ -38,6 +39,7 @@ constexpr double kZeroAngle = 1e-12;
 struct Options {
     std::string mesh, cones, output;
     bool one_based = false, json = false, quiet = false, pictures = true;
+    bool writes_files = true;  // false on MPI ranks other than 0 (apps/common/mpi_rank.hpp)
 };
 
 int run(const Options& o, const std::string& command_line) {
@@ -95,7 +97,7 @@ int run(const Options& o, const std::string& command_line) {
     if (!o.quiet) app::warn_invalid_flattening(outcome, "madcones-flatten", o.mesh);
 
     std::vector<std::filesystem::path> files;
-    if (!o.output.empty()) {
+    if (!o.output.empty() && o.writes_files) {
         const app::InterruptWatch interrupts;  // from here a Ctrl-C removes the staged files
         io::OutputSet out;
         const auto seams = flattening->layout.cut.seams(topology);
@@ -144,6 +146,7 @@ int run(const Options& o, const std::string& command_line) {
 
 int main(int argc, char** argv) {
     Options o;
+    o.writes_files = app::report_from_rank_zero_only();  // under mpirun: rank 0 reports
     std::string command_line;
     for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
     CLI::App cli{"madcones-flatten: the conformal flattening (UV layout) of a mesh with given cones.\n"

@@ -11,6 +11,7 @@
 #include <iostream>
 
 #include "apps/common/cli_util.hpp"
+#include "apps/common/mpi_rank.hpp"
 #include "apps/common/version_text.hpp"
 #include "apps/common/shell.hpp"
 #include "control/backend_factory.hpp"
@@ -48,6 +49,9 @@ struct CommonOptions {
     study::StudySolverOptions solver;
     std::string output_prefix;
     bool pictures = true, quiet = false;
+    // False on the MPI ranks other than 0 (apps/common/mpi_rank.hpp): they compute, check the
+    // prefix and fail as rank 0 does, but write nothing.
+    bool writes_files = true;
     std::string command_line;
 };
 
@@ -171,7 +175,7 @@ int run_levels(const LevelsOptions& lo, const CommonOptions& co) {
     };
     const study::LevelStudy result = study::run_level_study(levels, co.solver, progress);
     std::vector<std::filesystem::path> files;
-    if (!co.output_prefix.empty()) files = write_outputs(co, result, p);
+    if (!co.output_prefix.empty() && co.writes_files) files = write_outputs(co, result, p);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& first = result.levels.front();
     std::printf("madcones-study levels: %s (%s), variant %s, λ = %g, backend %s\n", p.source.c_str(),
@@ -267,7 +271,7 @@ int run_sweep(const SweepOptions& so, const CommonOptions& co) {
     };
     const study::LambdaSweep result = study::run_lambda_sweep(mesh, so.lambdas, co.solver, progress);
     std::vector<std::filesystem::path> files;
-    if (!co.output_prefix.empty()) files = write_sweep_outputs(co, result, p);
+    if (!co.output_prefix.empty() && co.writes_files) files = write_sweep_outputs(co, result, p);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto& first = result.solves.front();
     std::printf("madcones-study lambda: %s, %d vertices, variant %s, backend %s\n", p.source.c_str(),
@@ -313,7 +317,7 @@ int run_regularizers(LevelsOptions lo, const CommonOptions& co) {
     };
     const study::RegularizerComparison result = study::run_regularizer_comparison(std::move(tessellations), co.solver, progress);
     std::vector<std::filesystem::path> files;
-    if (!co.output_prefix.empty()) {
+    if (!co.output_prefix.empty() && co.writes_files) {
         io::OutputSet out;
         const auto h5 = out.stage(co.output_prefix + ".h5");
         study::write_regularizer_comparison(h5, result, co.solver, p);
@@ -346,6 +350,7 @@ int run_regularizers(LevelsOptions lo, const CommonOptions& co) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    const bool writes_files = app::report_from_rank_zero_only();  // under mpirun: rank 0 reports
     // CLI11 would only say "A subcommand is required" for a misspelt mode.
     const std::vector<std::string> modes{"levels", "lambda", "regularizers"};
     if (argc > 1 && argv[1][0] != '-' && std::find(modes.begin(), modes.end(), argv[1]) == modes.end()) {
@@ -354,6 +359,7 @@ int main(int argc, char** argv) {
         return 2;
     }
     CommonOptions co;
+    co.writes_files = writes_files;
     for (int i = 0; i < argc; ++i) co.command_line += (i ? " " : "") + std::string(argv[i]);
     LevelsOptions lo;
 

@@ -2,8 +2,8 @@
 """madcones under `mpirun -n 2` (doc/distributed.md): the active-point solver with the state
 operator factorised by MUMPS over two ranks gives the serial solve's objective (to 1e-9
 relative) and cones, one JSON document and one copy of every message, a results file whose
-datasets equal the serial run's; bad input and bad options exit non-zero with one error line
-and no files, never a hang.
+datasets equal the serial run's; madcones-flatten reports and writes once; bad input and bad
+options exit non-zero with one error line and no files, never a hang.
 
 Usage: mpi_two_ranks.py MPIEXEC MADCONES CGAL_MESH_DIR"""
 import json
@@ -60,6 +60,16 @@ with tempfile.TemporaryDirectory() as tmp:
                 else:
                     same = a.shape == b.shape and np.allclose(a, b, rtol=0, atol=1e-9 * max(1.0, np.abs(a).max()))
                 check(same, f"{name}: /{ds} differs between the serial and the 2-rank results file")
+
+    # madcones-flatten (single-process) under mpirun: one JSON document, its file written once.
+    flatten = os.path.join(os.path.dirname(madcones), "madcones-flatten")
+    cmd = [mpiexec, "-n", "2", "--oversubscribe", flatten, os.path.join(meshes, "cow.off"), f"{tmp}/s-cow.cones.txt",
+           "--json", "--no-pictures", "--output", f"{tmp}/f/cow"]
+    p = subprocess.run(cmd, capture_output=True, text=True, env=env, timeout=240)
+    check(p.returncode == 0, f"madcones-flatten under mpirun -n 2: exit status {p.returncode}: {p.stderr[-300:]}")
+    if p.returncode == 0:
+        check(json.loads(p.stdout)["uv_valid"] is True, "madcones-flatten under mpirun -n 2: cow's layout not valid")
+        check(os.listdir(f"{tmp}/f") == ["cow.uv.obj"], f"madcones-flatten under mpirun -n 2 wrote {os.listdir(tmp + '/f')}")
 
     # Bad input under MPI: non-zero on every rank (mpirun's status), one error line, no files.
     bad = os.path.join(tmp, "truncated.off")
