@@ -4,7 +4,8 @@
 // PMIX_RANK for MPICH/Hydra and other PMIx launchers), 0 outside a launcher. Known before
 // the command line is parsed, so that an option error, like everything else a rank prints
 // or writes, appears once: every rank computes the same result and rank 0 alone reports it
-// (doc/distributed.md).
+// (doc/distributed.md). A process started by a program that itself runs on rank k > 0
+// inherits the variable and counts as rank k: run such helpers with it unset.
 #include <cstdio>
 #include <cstdlib>
 #include <string>

@@ -11,6 +11,22 @@
 
 namespace madcones::control {
 
+namespace {
+// Destroys a PETSc Mat or Vec when leaving scope, also when a PETSc call throws.
+struct MatGuard {
+    Mat m = nullptr;
+    ~MatGuard() {
+        if (PetscSession::is_initialized()) MatDestroy(&m);
+    }
+};
+struct VecGuard {
+    Vec v = nullptr;
+    ~VecGuard() {
+        if (PetscSession::is_initialized()) VecDestroy(&v);
+    }
+};
+}  // namespace
+
 static_assert(std::is_same_v<PetscScalar, double> && std::is_same_v<PetscInt, int>,
               "the PETSc state factorisation needs real double PETSc with 32-bit PetscInt");
 
@@ -102,7 +118,8 @@ PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl
                                  (symmetric ? "Cholesky" : "LU") + ", PETSc MatFactorError " + std::to_string(error) + ")");
     PetscInt entries = 0;
     MADCONES_PETSC_CHECK(MatMumpsGetInfog(s.factor, 29, &entries));
-    factor_nonzeros_ = static_cast<double>(entries);
+    // MUMPS gives INFOG(29) in millions, negated, once it exceeds what an int holds.
+    factor_nonzeros_ = entries >= 0 ? static_cast<double>(entries) : -1e6 * static_cast<double>(entries);
 }
 
 PetscStateFactor::~PetscStateFactor() = default;
@@ -110,47 +127,44 @@ PetscStateFactor::~PetscStateFactor() = default;
 Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transposed) const {
     const Impl& s = *impl_;
     const int k = static_cast<int>(R.cols());
+    if (k == 0) return Eigen::MatrixXd(s.n, 0);  // (MUMPS refuses an empty block)
     const int mine = s.row_end - s.row_begin;
     const MPI_Comm comm = PETSC_COMM_WORLD;
     if (cholesky_ || !transposed) {
         // One MatMatSolve for the block (Aᵀ = A for the Cholesky).
-        Mat B = nullptr, X = nullptr;
-        MADCONES_PETSC_CHECK(MatCreateDense(comm, mine, PETSC_DECIDE, s.n, k, nullptr, &B));
+        MatGuard B, X;
+        MADCONES_PETSC_CHECK(MatCreateDense(comm, mine, PETSC_DECIDE, s.n, k, nullptr, &B.m));
         double* b = nullptr;
         PetscInt lda = 0;
-        MADCONES_PETSC_CHECK(MatDenseGetArrayWrite(B, &b));
-        MADCONES_PETSC_CHECK(MatDenseGetLDA(B, &lda));
+        MADCONES_PETSC_CHECK(MatDenseGetArrayWrite(B.m, &b));
+        MADCONES_PETSC_CHECK(MatDenseGetLDA(B.m, &lda));
         for (int c = 0; c < k; ++c)
             for (int i = 0; i < mine; ++i) b[static_cast<size_t>(c) * lda + i] = R(s.row_begin + i, c);
-        MADCONES_PETSC_CHECK(MatDenseRestoreArrayWrite(B, &b));
-        MADCONES_PETSC_CHECK(MatDuplicate(B, MAT_DO_NOT_COPY_VALUES, &X));
-        MADCONES_PETSC_CHECK(MatMatSolve(s.factor, B, X));
+        MADCONES_PETSC_CHECK(MatDenseRestoreArrayWrite(B.m, &b));
+        MADCONES_PETSC_CHECK(MatDuplicate(B.m, MAT_DO_NOT_COPY_VALUES, &X.m));
+        MADCONES_PETSC_CHECK(MatMatSolve(s.factor, B.m, X.m));
         const double* x = nullptr;
-        MADCONES_PETSC_CHECK(MatDenseGetArrayRead(X, &x));
-        MADCONES_PETSC_CHECK(MatDenseGetLDA(X, &lda));
+        MADCONES_PETSC_CHECK(MatDenseGetArrayRead(X.m, &x));
+        MADCONES_PETSC_CHECK(MatDenseGetLDA(X.m, &lda));
         Eigen::MatrixXd out = s.gather(x, lda, k);
-        MADCONES_PETSC_CHECK(MatDenseRestoreArrayRead(X, &x));
-        MatDestroy(&X);
-        MatDestroy(&B);
+        MADCONES_PETSC_CHECK(MatDenseRestoreArrayRead(X.m, &x));
         return out;
     }
     // LU, transposed: column by column.
-    Vec b = nullptr, x = nullptr;
-    MADCONES_PETSC_CHECK(MatCreateVecs(s.matrix, &x, &b));
+    VecGuard b, x;
+    MADCONES_PETSC_CHECK(MatCreateVecs(s.matrix, &x.v, &b.v));
     std::vector<double> local(static_cast<size_t>(mine) * k);
     for (int c = 0; c < k; ++c) {
         double* bb = nullptr;
-        MADCONES_PETSC_CHECK(VecGetArrayWrite(b, &bb));
+        MADCONES_PETSC_CHECK(VecGetArrayWrite(b.v, &bb));
         for (int i = 0; i < mine; ++i) bb[i] = R(s.row_begin + i, c);
-        MADCONES_PETSC_CHECK(VecRestoreArrayWrite(b, &bb));
-        MADCONES_PETSC_CHECK(MatSolveTranspose(s.factor, b, x));
+        MADCONES_PETSC_CHECK(VecRestoreArrayWrite(b.v, &bb));
+        MADCONES_PETSC_CHECK(MatSolveTranspose(s.factor, b.v, x.v));
         const double* xx = nullptr;
-        MADCONES_PETSC_CHECK(VecGetArrayRead(x, &xx));
+        MADCONES_PETSC_CHECK(VecGetArrayRead(x.v, &xx));
         for (int i = 0; i < mine; ++i) local[static_cast<size_t>(c) * mine + i] = xx[i];
-        MADCONES_PETSC_CHECK(VecRestoreArrayRead(x, &xx));
+        MADCONES_PETSC_CHECK(VecRestoreArrayRead(x.v, &xx));
     }
-    VecDestroy(&b);
-    VecDestroy(&x);
     return s.gather(local.data(), mine, k);
 }
 

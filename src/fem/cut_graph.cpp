@@ -37,10 +37,67 @@ int corner_of(const SurfaceMesh& mesh, int t, int v) {
     return -1;
 }
 
+// A vertex's triangle fan in order, from its edge `first` on: triangle[i] lies between edge[i]
+// and edge[i + 1]. A full cycle for an interior vertex.
+struct Fan {
+    std::vector<int> edge, triangle;
+};
+Fan fan_from(const SurfaceMesh& mesh, const Topology& topology, const VertexEdges& incident, int v, int first) {
+    Fan fan;
+    int e = first, t = topology.edge_triangles(first)[0];
+    const int valence = incident.offset[v + 1] - incident.offset[v];
+    do {
+        fan.edge.push_back(e);
+        fan.triangle.push_back(t);
+        const int c = corner_of(mesh, t, v);
+        const int e1 = topology.triangle_edge(t, (c + 1) % 3), e2 = topology.triangle_edge(t, (c + 2) % 3);
+        e = e1 == e ? e2 : e1;
+        const auto& both = topology.edge_triangles(e);
+        t = both[0] == t ? both[1] : both[0];
+    } while (e != first && static_cast<int>(fan.edge.size()) <= valence);
+    return fan;
+}
+
+// Whether a wedge of `corners` corners and angle `angle` is within the limit, up to round-off:
+// the whole fan of a vertex that is flat in the layout (2π − 1e-15 or 2π + 1e-15, as its u
+// rounds) is within a limit of 2π, so that the cut does not depend on the last bits of u.
+bool within(const WedgeLimit& limit, double angle, int corners) {
+    const double slack = 1e-9;
+    return angle <= limit.max_angle * (1 + slack) && (corners <= 1 || angle <= limit.max_mean_corner_angle * corners * (1 + slack));
+}
+
+// Step 5's guard: whether gluing cut edge g back keeps the wedge limit at both its ends, i.e.
+// the two wedges beside g that the gluing merges into one are together within it. (Boundary
+// vertices are not limited; a vertex whose last cut edge g is leaves the cut, no wedge left.)
+bool glue_keeps_limit(const SurfaceMesh& mesh, const Topology& topology, const VertexEdges& incident, const WedgeLimit& limit,
+                      const std::vector<char>& cut, int g) {
+    for (int x : {topology.edges()[g].v0, topology.edges()[g].v1}) {
+        if (topology.is_boundary_vertex(x)) continue;
+        const Fan fan = fan_from(mesh, topology, incident, x, g);
+        const int size = static_cast<int>(fan.edge.size());
+        int other_cuts = 0;
+        for (int i = 1; i < size; ++i) other_cuts += cut[fan.edge[i]];
+        if (other_cuts == 0) continue;
+        // The merged wedge: from the last cut edge before g round to the first one after it.
+        double angle = 0;
+        int corners = 0;
+        for (int i = 0; i < size && (i == 0 || !cut[fan.edge[i]]); ++i)
+            angle += limit.corner_angle[3 * fan.triangle[i] + corner_of(mesh, fan.triangle[i], x)], ++corners;
+        for (int i = size - 1; i > 0; --i) {
+            angle += limit.corner_angle[3 * fan.triangle[i] + corner_of(mesh, fan.triangle[i], x)];
+            ++corners;
+            if (cut[fan.edge[i]]) break;
+        }
+        if (!within(limit, angle, corners)) return false;
+    }
+    return true;
+}
+
 // Step 4 of make_cut_graph: glues back dangling cut edges, a leaf at a time, at vertices
 // that `keep` does not mark. `degree`: cut and boundary edges per vertex, kept up to date.
-void prune(const Topology& topology, const VertexEdges& incident, const std::vector<char>& keep, std::vector<int>& degree,
-           std::vector<char>& cut) {
+// With a `limit` (step 5), an edge whose gluing would merge wedges beyond it stays, as a slit.
+void prune(const SurfaceMesh& mesh, const Topology& topology, const VertexEdges& incident, const std::vector<char>& keep,
+           std::vector<int>& degree, std::vector<char>& cut, const WedgeLimit* limit = nullptr) {
     std::vector<int> leaves;
     for (int v = 0; v < topology.num_vertices(); ++v)
         if (degree[v] == 1 && !keep[v]) leaves.push_back(v);
@@ -51,6 +108,7 @@ void prune(const Topology& topology, const VertexEdges& incident, const std::vec
         for (int k = incident.offset[v]; k < incident.offset[v + 1]; ++k) {
             const int e = incident.edge[k];
             if (!cut[e]) continue;
+            if (limit && !glue_keeps_limit(mesh, topology, incident, *limit, cut, e)) break;
             cut[e] = 0;
             const int w = other_end(topology.edges()[e], v);
             --degree[v];
@@ -88,8 +146,9 @@ bool one_piece(const Topology& topology, const std::vector<char>& cut, int from,
 // along the cut, is glued back instead, so the cut passing by v is rerouted through it, and
 // what dangles is pruned. Returns false, changing nothing, if no such edge can go (gluing
 // it would take a kept vertex off the cut, or it is `pinned`: a wedge split already made).
-bool cut_inside_wedge(const Topology& topology, const VertexEdges& incident, int e, int w, const std::vector<char>& pinned,
-                      std::vector<char>& keep, std::vector<int>& degree, std::vector<char>& cut) {
+bool cut_inside_wedge(const SurfaceMesh& mesh, const Topology& topology, const VertexEdges& incident, const WedgeLimit& limit,
+                      int e, int w, const std::vector<char>& pinned, std::vector<char>& keep, std::vector<int>& degree,
+                      std::vector<char>& cut) {
     const Edge& edge = topology.edges()[e];
     cut[e] = 1;
     std::vector<char> side;
@@ -112,7 +171,7 @@ bool cut_inside_wedge(const Topology& topology, const VertexEdges& incident, int
                 if (!on_boundary) {
                     const bool crosses = side[topology.edge_triangles(g)[0]] != side[topology.edge_triangles(g)[1]];
                     const bool strands = (keep[ge.v0] && degree[ge.v0] == 1) || (keep[ge.v1] && degree[ge.v1] == 1);
-                    if (crosses && !strands && !pinned[g]) rejoin = g;
+                    if (crosses && !strands && !pinned[g] && glue_keeps_limit(mesh, topology, incident, limit, cut, g)) rejoin = g;
                 }
                 const int y = other_end(ge, x);
                 if (!seen_vertex[y]) seen_vertex[y] = 1, frontier.push_back(y);
@@ -130,7 +189,7 @@ bool cut_inside_wedge(const Topology& topology, const VertexEdges& incident, int
     }
     ++degree[edge.v0];
     ++degree[edge.v1];
-    prune(topology, incident, keep, degree, cut);
+    prune(mesh, topology, incident, keep, degree, cut, &limit);
     return true;
 }
 
@@ -139,9 +198,6 @@ void add_slits(const SurfaceMesh& mesh, const Topology& topology, const VertexEd
     const int n = topology.num_vertices();
     if (limit.corner_angle.size() != 3 * static_cast<size_t>(topology.num_triangles()))
         throw std::invalid_argument("cut graph: one wedge-limit angle per triangle corner needed");
-    std::vector<double> angle_sum(n, 0.0);
-    for (int t = 0; t < topology.num_triangles(); ++t)
-        for (int c = 0; c < 3; ++c) angle_sum[mesh.triangles(t, c)] += limit.corner_angle[3 * t + c];
     // A slit's far end is not split in turn: its one wedge is the whole fan of a vertex that
     // needed no cut, and slits from it would chain across the mesh.
     const std::vector<char> kept_before = keep;
@@ -150,23 +206,13 @@ void add_slits(const SurfaceMesh& mesh, const Topology& topology, const VertexEd
     std::vector<char> pinned(topology.num_edges(), 0);
     for (int v = 0; v < n; ++v) {
         if (topology.is_boundary_vertex(v) || degree[v] == 0 || (keep[v] && !kept_before[v])) continue;
-        // v's fan in order: fan_triangle[i] lies between fan_edge[i] and fan_edge[i + 1],
-        // starting at a cut edge.
+        // v's fan in order, starting at a cut edge.
         int first = -1;
         for (int k = incident.offset[v]; k < incident.offset[v + 1] && first < 0; ++k)
             if (cut[incident.edge[k]]) first = incident.edge[k];
-        std::vector<int> fan_edge, fan_triangle;
-        int e = first, t = topology.edge_triangles(first)[0];
-        const int valence = incident.offset[v + 1] - incident.offset[v];
-        do {
-            fan_edge.push_back(e);
-            fan_triangle.push_back(t);
-            const int c = corner_of(mesh, t, v);
-            const int e1 = topology.triangle_edge(t, (c + 1) % 3), e2 = topology.triangle_edge(t, (c + 2) % 3);
-            e = e1 == e ? e2 : e1;
-            const auto& both = topology.edge_triangles(e);
-            t = both[0] == t ? both[1] : both[0];
-        } while (e != first && static_cast<int>(fan_edge.size()) <= valence);
+        const Fan fan = fan_from(mesh, topology, incident, v, first);
+        const std::vector<int>& fan_edge = fan.edge;
+        const std::vector<int>& fan_triangle = fan.triangle;
         const int size = static_cast<int>(fan_edge.size());
         // before[i]: the fan's angle from fan_edge[0] to fan_edge[i].
         std::vector<double> before(size + 1, 0.0);
@@ -176,8 +222,7 @@ void add_slits(const SurfaceMesh& mesh, const Topology& topology, const VertexEd
         // that can be cut (cut_inside_wedge), while it is too wide.
         auto split = [&](auto&& self, int start, int end) -> void {
             const double wedge = before[end] - before[start];
-            const bool too_wide = wedge > limit.max_angle || (end - start > 1 && wedge > limit.max_mean_corner_angle * (end - start));
-            if (!too_wide) return;
+            if (within(limit, wedge, end - start)) return;
             // Candidates nearest the middle first.
             std::vector<int> order;
             for (int i = start + 1; i < end; ++i) order.push_back(i);
@@ -186,7 +231,8 @@ void add_slits(const SurfaceMesh& mesh, const Topology& topology, const VertexEd
             });
             for (int e : fan_edge) pinned[e] = 1;
             for (int i : order) {
-                if (cut_inside_wedge(topology, incident, fan_edge[i], other_end(topology.edges()[fan_edge[i]], v), pinned, keep, degree, cut)) {
+                if (cut_inside_wedge(mesh, topology, incident, limit, fan_edge[i], other_end(topology.edges()[fan_edge[i]], v), pinned,
+                                     keep, degree, cut)) {
                     self(self, start, i);
                     self(self, i, end);
                     return;
@@ -291,7 +337,7 @@ CutGraph make_cut_graph(const SurfaceMesh& mesh, const Topology& topology, const
 
     // 4. Prune dangling cut edges at vertices that need no cut.
     std::vector<char> keep = is_required;
-    prune(topology, incident, keep, degree, out.cut);
+    prune(mesh, topology, incident, keep, degree, out.cut);
     if (limit) add_slits(mesh, topology, incident, *limit, keep, degree, out.cut);
     for (char c : out.cut) out.num_cut_edges += c;
 

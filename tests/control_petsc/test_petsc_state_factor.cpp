@@ -78,6 +78,7 @@ TEST_CASE("petsc state operator: MUMPS Cholesky of a grounded singular Laplacian
     const Vector r = Vector::LinSpaced(n, 0.0, 1.0);
     CHECK((mumps.solve(r) - serial.solve(r)).norm() <= 1e-10 * serial.solve(r).norm());
     CHECK(mumps.rhs_solves() == 12);
+    CHECK(mumps.solve_block(Eigen::MatrixXd(n, 0)).cols() == 0);  // an empty block, as CHOLMOD allows
     CHECK(mumps.factorizations() == 1);
 }
 
