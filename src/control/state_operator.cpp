@@ -117,21 +117,14 @@ Vector StateOperator::solve_transposed(Vector v) const { return solve_transposed
 
 Eigen::MatrixXd StateOperator::solve_transposed_block(Eigen::MatrixXd V) const {
     if (cholesky_ || (petsc_ && petsc_->cholesky())) return solve_block(std::move(V));  // symmetric: the same factorisation
-    if (petsc_) {
-        balance(V);
-        rhs_solves_ += static_cast<int>(V.cols());
-        Eigen::MatrixXd P = petsc_->solve(V, true);
-        if (kernel_) P.row(ground_).setZero();
-        return P;
-    }
-    if (!lu_transposed_) {
+    if (!petsc_ && !lu_transposed_) {
         lu_transposed_ = std::make_unique<Eigen::SparseLU<SparseMatrix>>(SparseMatrix(grounded_.transpose()));
         ++factorizations_;
         if (lu_transposed_->info() != Eigen::Success) throw std::runtime_error("the state operator's transpose is singular");
     }
     balance(V);
     rhs_solves_ += static_cast<int>(V.cols());
-    Eigen::MatrixXd P = lu_transposed_->solve(V);
+    Eigen::MatrixXd P = petsc_ ? petsc_->solve(V, true) : Eigen::MatrixXd(lu_transposed_->solve(V));
     if (kernel_) P.row(ground_).setZero();
     return P;
 }

@@ -19,6 +19,13 @@ namespace {
 long long edge_key(int a, int b) { return a < b ? (static_cast<long long>(a) << 32) | b : (static_cast<long long>(b) << 32) | a; }
 
 
+// Per wedge of `cut`, the sum of a per-corner quantity (index 3t + c) over its corners.
+fem::Vector sum_per_wedge(const fem::CutGraph& cut, const std::vector<double>& per_corner) {
+    fem::Vector sum = fem::Vector::Zero(cut.num_wedges());
+    for (size_t k = 0; k < per_corner.size(); ++k) sum[cut.corner_wedge[k]] += per_corner[k];
+    return sum;
+}
+
 // The shift s ≥ 0 for which Σ min(c_i + s, hi) = total (total < hi·n; bisection: the sum
 // is monotone in s).
 double capped_shift(const std::vector<double>& c, double hi, double total) {
@@ -52,14 +59,10 @@ std::vector<double> prescribed_corner_angles(const fem::MeshGeometry& geometry, 
 bool relieve_overfull_wedges(const fem::MeshGeometry& geometry, const fem::CutGraph& cut, std::vector<double>& corner_angle) {
     const fem::SurfaceMesh& mesh = geometry.mesh();
     const int n = mesh.num_vertices(), nw = cut.num_wedges();
-    std::vector<double> wedge_angle(nw, 0.0);
-    std::vector<int> wedge_corners(nw, 0);
+    const fem::Vector wedge_angle = sum_per_wedge(cut, corner_angle);
+    const fem::Vector wedge_corners = sum_per_wedge(cut, std::vector<double>(corner_angle.size(), 1.0));
     std::vector<std::vector<int>> corners(n);
-    for (int k = 0; k < 3 * mesh.num_triangles(); ++k) {
-        wedge_angle[cut.corner_wedge[k]] += corner_angle[k];
-        ++wedge_corners[cut.corner_wedge[k]];
-        corners[mesh.triangles(k / 3, k % 3)].push_back(k);
-    }
+    for (int k = 0; k < 3 * mesh.num_triangles(); ++k) corners[mesh.triangles(k / 3, k % 3)].push_back(k);
     std::vector<char> overfull(n, 0);
     for (int w = 0; w < nw; ++w)
         if (wedge_angle[w] > kMaxCornerAngle * wedge_corners[w] && !geometry.topology().is_boundary_vertex(cut.wedge_vertex[w]))
@@ -144,8 +147,7 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     const int nb = static_cast<int>(loop.size());
 
     // Turning angles π − (wedge angle) at the boundary wedges (they sum to 2π).
-    fem::Vector wedge_angle = fem::Vector::Zero(nw);
-    for (int k = 0; k < 3 * mesh.num_triangles(); ++k) wedge_angle[out.cut.corner_wedge[k]] += limit.corner_angle[k];
+    const fem::Vector wedge_angle = sum_per_wedge(out.cut, limit.corner_angle);
     std::vector<double> direction(nb);
     double alpha = 0;
     for (int i = 0; i < nb; ++i) {
