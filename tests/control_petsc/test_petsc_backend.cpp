@@ -23,6 +23,7 @@
 #include "control/petsc_session.hpp"
 #include "control/regularizer.hpp"
 #include "control/semismooth_newton.hpp"
+#include "rank_agreement.hpp"
 
 using namespace madcones::control;
 
@@ -141,21 +142,12 @@ double relative_difference(double a, double b) { return std::abs(a - b) / std::m
 
 // FNV-1a over the bytes of u, φ, μ: equal on all ranks iff the ranks agree bit for bit.
 std::uint64_t fingerprint(const SolveResult& r) {
-    std::uint64_t h = 1469598103934665603ull;
-    for (const Vector* v : {&r.u, &r.phi, &r.mu}) {
-        const auto* bytes = reinterpret_cast<const unsigned char*>(v->data());
-        for (std::size_t k = 0; k < sizeof(double) * static_cast<std::size_t>(v->size()); ++k)
-            h = (h ^ bytes[k]) * 1099511628211ull;
-    }
-    return h;
+    std::uint64_t h = madcones::test::fnv1a(r.u.data(), static_cast<std::size_t>(r.u.size()));
+    h = madcones::test::fnv1a(r.phi.data(), static_cast<std::size_t>(r.phi.size()), h);
+    return madcones::test::fnv1a(r.mu.data(), static_cast<std::size_t>(r.mu.size()), h);
 }
 
-bool same_on_all_ranks(std::uint64_t value) {
-    std::uint64_t lo = 0, hi = 0;
-    MPI_Allreduce(&value, &lo, 1, MPI_UINT64_T, MPI_MIN, PETSC_COMM_WORLD);
-    MPI_Allreduce(&value, &hi, 1, MPI_UINT64_T, MPI_MAX, PETSC_COMM_WORLD);
-    return lo == hi;
-}
+using madcones::test::same_on_all_ranks;
 
 // Sets PETSc options for one test and restores what was there before (e.g. from PETSC_OPTIONS).
 class ScopedOptions {

@@ -15,6 +15,7 @@
 #include "control/petsc_session.hpp"
 #include "control/regularizer.hpp"
 #include "control/state_operator.hpp"
+#include "rank_agreement.hpp"
 
 using namespace madcones::control;
 
@@ -46,13 +47,7 @@ Eigen::MatrixXd balanced_rhs(int n, int k) {
 
 // Every rank holds the same bits (the gathered solution is what the replicated engine uses).
 bool same_on_all_ranks(const Eigen::MatrixXd& X) {
-    std::uint64_t h = 1469598103934665603ull;
-    const auto* bytes = reinterpret_cast<const unsigned char*>(X.data());
-    for (std::size_t k = 0; k < sizeof(double) * static_cast<std::size_t>(X.size()); ++k) h = (h ^ bytes[k]) * 1099511628211ull;
-    std::uint64_t lo = 0, hi = 0;
-    MPI_Allreduce(&h, &lo, 1, MPI_UINT64_T, MPI_MIN, PETSC_COMM_WORLD);
-    MPI_Allreduce(&h, &hi, 1, MPI_UINT64_T, MPI_MAX, PETSC_COMM_WORLD);
-    return lo == hi;
+    return madcones::test::same_on_all_ranks(madcones::test::fnv1a(X.data(), static_cast<std::size_t>(X.size())));
 }
 
 }  // namespace
