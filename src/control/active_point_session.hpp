@@ -13,10 +13,14 @@
 
 namespace madcones::control {
 
+// Memory for the Gram matrix among the atoms met (AtomResponses' cap), the default of every
+// session (ActivePointOptions::gram_memory_bytes has the same 2e9 for the sessions it makes).
+inline constexpr double kDefaultGramMemoryBytes = 2e9;
+
 class ActivePointSession {
 public:
     // Factorises A (StateOperator, by `how`); throws as it does.
-    explicit ActivePointSession(const ControlProblem& problem, double gram_memory_bytes = 2e9,
+    explicit ActivePointSession(const ControlProblem& problem, double gram_memory_bytes = kDefaultGramMemoryBytes,
                                 StateFactorization how = StateFactorization::cholmod);
     ActivePointSession(const ActivePointSession&) = delete;
     ActivePointSession& operator=(const ActivePointSession&) = delete;

@@ -95,11 +95,7 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
     balance(R);
     rhs_solves_ += static_cast<int>(R.cols());
     Eigen::MatrixXd X;
-    if (petsc_) {
-        X = petsc_->solve(R, false);
-        if (kernel_) X.row(ground_).setZero();
-        return X;
-    }
+    if (petsc_) X = petsc_->solve(R, false);
     if (cholesky_) {
         X = cholesky_->solve(R);
         if (cholesky_->info() != Eigen::Success || !X.allFinite()) {
@@ -108,7 +104,7 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
             factorize_lu();
         }
     }
-    if (!cholesky_) X = lu_->solve(R);
+    if (!petsc_ && !cholesky_) X = lu_->solve(R);
     if (kernel_) X.row(ground_).setZero();
     return X;
 }

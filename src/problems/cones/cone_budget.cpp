@@ -43,7 +43,8 @@ public:
     // Gram cache — serves them all (control/active_point_session.hpp).
     void share_session(const ConeProblem& p) {
         if (so_.method == "pdap" && !so_.session && control::active_point_unsupported(p.control_problem()).empty())
-            so_.session = std::make_shared<control::ActivePointSession>(p.control_problem(), 2e9, so_.factorization);
+            so_.session = std::make_shared<control::ActivePointSession>(p.control_problem(), control::kDefaultGramMemoryBytes,
+                                                                        so_.factorization);
     }
     control::ActivePointSession* session_for(const ConeProblem& p) const {
         return so_.session && so_.session->serves(p.control_problem()) ? so_.session.get() : nullptr;

@@ -70,7 +70,8 @@ ConeResult solve_cones(const ConeProblem& problem, control::LinearSolverBackend&
     if (options.method == "pdap") {
         session = options.session && options.session->serves(problem.control_problem())
                       ? options.session
-                      : std::make_shared<control::ActivePointSession>(problem.control_problem(), 2e9, options.factorization);
+                      : std::make_shared<control::ActivePointSession>(problem.control_problem(), control::kDefaultGramMemoryBytes,
+                                                                                 options.factorization);
         control::ActivePointOptions ap;
         ap.monitor = options.solver.monitor;
         r.solve = control::solve_active_point(problem.control_problem(), ap, options.initial, session.get());

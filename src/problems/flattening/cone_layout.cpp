@@ -133,11 +133,7 @@ ConeLayout layout_with_scale_factor(const fem::MeshGeometry& geometry, const fem
     const int nw = out.cut.num_wedges();
     fem::SurfaceMesh disc;
     disc.positions.resize(nw, 3);
-    fem::Vector u_disc(nw);
-    for (int w = 0; w < nw; ++w) {
-        disc.positions.row(w) = mesh.positions.row(out.cut.wedge_vertex[w]);
-        u_disc[w] = u[out.cut.wedge_vertex[w]];
-    }
+    for (int w = 0; w < nw; ++w) disc.positions.row(w) = mesh.positions.row(out.cut.wedge_vertex[w]);
     disc.triangles = out.cut.cut_triangles();
     const fem::Topology disc_topology(disc.triangles, nw);
     const fem::MeshGeometry disc_geometry(disc, disc_topology);
