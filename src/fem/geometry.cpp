@@ -23,6 +23,47 @@ void for_each_corner(const SurfaceMesh& m, F&& f) {
             f(t, c, pos(m, m.triangles(t, (c + 1) % 3)) - p, pos(m, m.triangles(t, (c + 2) % 3)) - p);
         }
 }
+
+// A symmetric matrix whose pattern is the mesh's edges plus the diagonal of every referenced
+// vertex, written in compressed column order straight from the topology's edge list. This
+// is what setFromTriplets of per-corner contributions gave (same pattern, and the same
+// values bit for bit when callers sum each entry's contributions in triangle order, as
+// the triplets were), without the 9–12 triplets per triangle it had to store and sort:
+// at 4M triangles 0.6 GB and most of the assembly time.
+SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<double>& edge_value, const Vector& diagonal,
+                                 const std::vector<char>& on_diagonal) {
+    const int n = topology.num_vertices();
+    const auto& edges = topology.edges();
+    // Column j holds its rows < j (edges (i, j)), its diagonal, then its rows > j (edges
+    // (j, i)); the edges are sorted by (v0, v1), so each part fills in increasing row order.
+    std::vector<int> below(n, 0), above(n, 0);
+    for (const Edge& e : edges) {
+        ++below[e.v1];
+        ++above[e.v0];
+    }
+    SparseMatrix A(n, n);
+    std::vector<int> start(static_cast<size_t>(n) + 1, 0);
+    for (int j = 0; j < n; ++j) start[j + 1] = start[j] + below[j] + on_diagonal[j] + above[j];
+    A.resizeNonZeros(start[n]);
+    std::copy(start.begin(), start.end(), A.outerIndexPtr());
+    std::vector<int> next_below(start.begin(), start.end() - 1), next_above(n);
+    for (int j = 0; j < n; ++j) {
+        next_above[j] = start[j] + below[j] + on_diagonal[j];
+        if (on_diagonal[j]) {
+            A.innerIndexPtr()[start[j] + below[j]] = j;
+            A.valuePtr()[start[j] + below[j]] = diagonal[j];
+        }
+    }
+    for (int e = 0; e < static_cast<int>(edges.size()); ++e) {
+        const int i = edges[e].v0, j = edges[e].v1;
+        const int in_j = next_below[j]++, in_i = next_above[i]++;
+        A.innerIndexPtr()[in_j] = i;
+        A.valuePtr()[in_j] = edge_value[e];
+        A.innerIndexPtr()[in_i] = j;
+        A.valuePtr()[in_i] = edge_value[e];
+    }
+    return A;
+}
 }  // namespace
 
 const Vector& MeshGeometry::triangle_areas() const {
@@ -58,22 +99,22 @@ const CornerAngles& MeshGeometry::corner_cotangents() const {
 
 const SparseMatrix& MeshGeometry::cotan_laplacian() const {
     if (!laplacian_) {
+        // L_ij = −½ Σ cot of the corners opposite edge ij, L_ii = −Σ_j L_ij, each sum taken
+        // over the triangles in order.
         const CornerAngles& cot = corner_cotangents();
-        const int n = mesh_.num_vertices();
-        std::vector<Eigen::Triplet<double>> trip;
-        trip.reserve(12 * static_cast<size_t>(mesh_.num_triangles()));
+        std::vector<double> off_diagonal(topology_.num_edges(), 0.0);
+        Vector diagonal = Vector::Zero(mesh_.num_vertices());
+        std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
             for (int c = 0; c < 3; ++c) {
                 const int i = mesh_.triangles(t, (c + 1) % 3), j = mesh_.triangles(t, (c + 2) % 3);
                 const double w = 0.5 * cot(t, c);
-                trip.emplace_back(i, j, -w);
-                trip.emplace_back(j, i, -w);
-                trip.emplace_back(i, i, w);
-                trip.emplace_back(j, j, w);
+                off_diagonal[topology_.triangle_edge(t, c)] += -w;
+                diagonal[i] += w;
+                diagonal[j] += w;
+                referenced[i] = referenced[j] = 1;
             }
-        SparseMatrix L(n, n);
-        L.setFromTriplets(trip.begin(), trip.end());
-        laplacian_ = std::move(L);
+        laplacian_ = edge_pattern_matrix(topology_, off_diagonal, diagonal, referenced);
     }
     return *laplacian_;
 }
@@ -91,16 +132,18 @@ const Vector& MeshGeometry::lumped_mass() const {
 
 const SparseMatrix& MeshGeometry::consistent_mass() const {
     if (!consistent_mass_) {
+        // P1 mass: area/12 per edge and triangle, 2·area/12 on the diagonal.
         const Vector& a = triangle_areas();
-        std::vector<Eigen::Triplet<double>> trip;
-        trip.reserve(9 * static_cast<size_t>(mesh_.num_triangles()));
+        std::vector<double> off_diagonal(topology_.num_edges(), 0.0);
+        Vector diagonal = Vector::Zero(mesh_.num_vertices());
+        std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
-            for (int r = 0; r < 3; ++r)
-                for (int c = 0; c < 3; ++c)
-                    trip.emplace_back(mesh_.triangles(t, r), mesh_.triangles(t, c), a[t] * (r == c ? 2.0 : 1.0) / 12.0);
-        SparseMatrix M(mesh_.num_vertices(), mesh_.num_vertices());
-        M.setFromTriplets(trip.begin(), trip.end());
-        consistent_mass_ = std::move(M);
+            for (int c = 0; c < 3; ++c) {
+                off_diagonal[topology_.triangle_edge(t, c)] += a[t] * 1.0 / 12.0;
+                diagonal[mesh_.triangles(t, c)] += a[t] * 2.0 / 12.0;
+                referenced[mesh_.triangles(t, c)] = 1;
+            }
+        consistent_mass_ = edge_pattern_matrix(topology_, off_diagonal, diagonal, referenced);
     }
     return *consistent_mass_;
 }

@@ -4,6 +4,7 @@
 #include <cstdint>
 #include <queue>
 #include <stdexcept>
+#include <string>
 
 #include "fem/union_find.hpp"
 
@@ -38,33 +39,65 @@ Topology::Topology(const Triangles& triangles, int num_vertices)
 
 void Topology::build_edges() {
     const int m = num_triangles();
-    // Sort the 3m corner edges by their undirected key; equal keys are one edge.
-    std::vector<std::pair<std::uint64_t, int>> keyed(3 * static_cast<size_t>(m));
+    // The 3m corner edges grouped by their undirected key (a, b), a < b: equal keys are one
+    // edge. Edges are numbered in increasing (a, b), and each edge's corners in increasing
+    // corner index 3t + c — the order a sort of (key, corner) pairs gives, reached here by a
+    // counting sort on a and a stable sort on b within each (small) bucket, which is linear
+    // in the mesh instead of m log m and needs no 16-byte pair per corner.
+    std::vector<int> bucket_start(static_cast<size_t>(num_vertices_) + 1, 0);
     for (int t = 0; t < m; ++t)
         for (int c = 0; c < 3; ++c) {
-            auto [a, b] = corner_edge(triangles_, t, c);
-            if (a > b) std::swap(a, b);
-            keyed[3 * t + c] = {(static_cast<std::uint64_t>(a) << 32) | static_cast<std::uint32_t>(b), 3 * t + c};
+            const auto [a, b] = corner_edge(triangles_, t, c);
+            if (a < 0 || b < 0 || a >= num_vertices_ || b >= num_vertices_)
+                throw std::invalid_argument("Topology: triangle " + std::to_string(t) + " refers to a vertex out of range");
+            ++bucket_start[std::min(a, b) + 1];
         }
-    std::sort(keyed.begin(), keyed.end());
+    for (int v = 0; v < num_vertices_; ++v) bucket_start[v + 1] += bucket_start[v];
+    struct Corner {
+        int other;   // b, the larger end
+        int corner;  // 3t + c
+    };
+    std::vector<Corner> bucketed(3 * static_cast<size_t>(m));
+    {
+        std::vector<int> fill(bucket_start.begin(), bucket_start.end() - 1);
+        for (int t = 0; t < m; ++t)
+            for (int c = 0; c < 3; ++c) {
+                const auto [a, b] = corner_edge(triangles_, t, c);
+                bucketed[fill[std::min(a, b)]++] = {std::max(a, b), 3 * t + c};
+            }
+    }
     triangle_edges_.assign(3 * static_cast<size_t>(m), -1);
     edges_.clear();
-    edge_triangles_.clear();
-    for (size_t i = 0; i < keyed.size(); ++i) {
-        if (i == 0 || keyed[i].first != keyed[i - 1].first) {
-            edges_.push_back({static_cast<int>(keyed[i].first >> 32), static_cast<int>(keyed[i].first & 0xffffffffu)});
-            edge_triangles_.emplace_back();
+    edge_triangle_start_.assign(1, 0);
+    edge_triangle_list_.resize(3 * static_cast<size_t>(m));
+    size_t listed = 0;
+    for (int a = 0; a < num_vertices_; ++a) {
+        const auto first = bucketed.begin() + bucket_start[a], last = bucketed.begin() + bucket_start[a + 1];
+        const auto by_other = [](const Corner& x, const Corner& y) { return x.other < y.other; };
+        if (last - first <= 16) {
+            for (auto it = first + (first != last); it < last; ++it)  // insertion sort: stable, no allocation
+                for (auto j = it; j != first && by_other(*j, *(j - 1)); --j) std::iter_swap(j, j - 1);
+        } else {
+            std::stable_sort(first, last, by_other);
         }
-        const int e = static_cast<int>(edges_.size()) - 1;
-        triangle_edges_[keyed[i].second] = e;
-        edge_triangles_[e].push_back(keyed[i].second / 3);
+        for (auto it = first; it != last; ++it) {
+            if (it == first || it->other != (it - 1)->other) {
+                if (!edges_.empty()) edge_triangle_start_.push_back(static_cast<int>(listed));
+                edges_.push_back({a, it->other});
+            }
+            triangle_edges_[it->corner] = static_cast<int>(edges_.size()) - 1;
+            edge_triangle_list_[listed++] = it->corner / 3;
+        }
     }
+    if (!edges_.empty()) edge_triangle_start_.push_back(static_cast<int>(listed));
 }
 
 void Topology::build_components() {
     UnionFind uf(num_triangles());
-    for (const auto& tris : edge_triangles_)
+    for (int e = 0; e < num_edges(); ++e) {
+        const auto tris = edge_triangles(e);
         for (size_t k = 1; k < tris.size(); ++k) uf.unite(tris[0], tris[k]);
+    }
     triangle_component_.assign(num_triangles(), -1);
     std::vector<int> id_of_root(num_triangles(), -1);
     num_components_ = 0;
@@ -83,8 +116,8 @@ void Topology::build_boundary() {
     std::vector<int> next(num_vertices_, -1);
     bool unique_successor = true;
     for (int e = 0; e < num_edges(); ++e) {
-        if (edge_triangles_[e].size() != 1) continue;
-        const int t = edge_triangles_[e][0];
+        if (edge_triangles(e).size() != 1) continue;
+        const int t = edge_triangles(e)[0];
         const bool fwd = traverses_forward(triangles_, t, edges_[e]);
         const int from = fwd ? edges_[e].v0 : edges_[e].v1;
         const int to = fwd ? edges_[e].v1 : edges_[e].v0;
@@ -110,17 +143,22 @@ void Topology::build_boundary() {
 std::vector<int> Topology::non_manifold_edges() const {
     std::vector<int> out;
     for (int e = 0; e < num_edges(); ++e)
-        if (edge_triangles_[e].size() > 2) out.push_back(e);
+        if (edge_triangles(e).size() > 2) out.push_back(e);
     return out;
 }
 
-std::vector<int> Topology::non_manifold_vertices() const {
+const std::vector<int>& Topology::non_manifold_vertices() const {
+    if (!non_manifold_vertices_) non_manifold_vertices_ = find_non_manifold_vertices();
+    return *non_manifold_vertices_;
+}
+
+std::vector<int> Topology::find_non_manifold_vertices() const {
     // Corners (t, c) around a vertex are joined when their triangles share an edge at that
     // vertex. A manifold vertex has all its corners in one fan.
     const int m = num_triangles();
     UnionFind uf(3 * m);
     for (int e = 0; e < num_edges(); ++e) {
-        const auto& tris = edge_triangles_[e];
+        const auto tris = edge_triangles(e);
         if (tris.size() != 2) continue;  // fans through non-manifold edges are not joined
         for (int v : {edges_[e].v0, edges_[e].v1})
             uf.unite(3 * tris[0] + corner_of(triangles_, tris[0], v), 3 * tris[1] + corner_of(triangles_, tris[1], v));
@@ -153,7 +191,7 @@ std::vector<int> Topology::unreferenced_vertices() const {
 std::vector<int> Topology::inconsistently_oriented_edges() const {
     std::vector<int> out;
     for (int e = 0; e < num_edges(); ++e) {
-        const auto& tris = edge_triangles_[e];
+        const auto tris = edge_triangles(e);
         if (tris.size() != 2) continue;
         if (traverses_forward(triangles_, tris[0], edges_[e]) == traverses_forward(triangles_, tris[1], edges_[e]))
             out.push_back(e);
@@ -162,6 +200,11 @@ std::vector<int> Topology::inconsistently_oriented_edges() const {
 }
 
 bool Topology::is_orientable() const {
+    if (!orientable_) orientable_ = find_orientable();
+    return *orientable_;
+}
+
+bool Topology::find_orientable() const {
     // Propagate a flip flag across manifold edges; a contradiction means no orientation exists.
     std::vector<int> flip(num_triangles(), -1);
     for (int seed = 0; seed < num_triangles(); ++seed) {
@@ -174,7 +217,7 @@ bool Topology::is_orientable() const {
             queue.pop();
             for (int c = 0; c < 3; ++c) {
                 const int e = triangle_edge(t, c);
-                const auto& tris = edge_triangles_[e];
+                const auto tris = edge_triangles(e);
                 if (tris.size() != 2) continue;
                 const int s = tris[0] == t ? tris[1] : tris[0];
                 const bool same_dir = traverses_forward(triangles_, t, edges_[e]) == traverses_forward(triangles_, s, edges_[e]);

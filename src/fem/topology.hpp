@@ -7,6 +7,8 @@
 // The derived quantities that only make sense on a manifold (boundary loops, genus) are
 // computed by the same object and documented as requiring is_manifold().
 #include <array>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "fem/surface_mesh.hpp"
@@ -29,12 +31,17 @@ public:
     // Edge index of the edge opposite corner c (c = 0,1,2) of triangle t, i.e. between
     // triangle(t, c+1) and triangle(t, c+2).
     int triangle_edge(int t, int c) const { return triangle_edges_[3 * t + c]; }
-    // Triangles incident to edge e (1 on the boundary, 2 inside, more if non-manifold).
-    const std::vector<int>& edge_triangles(int e) const { return edge_triangles_[e]; }
+    // Triangles incident to edge e (1 on the boundary, 2 inside, more if non-manifold), in
+    // increasing order.
+    std::span<const int> edge_triangles(int e) const {
+        return {edge_triangle_list_.data() + edge_triangle_start_[e], edge_triangle_list_.data() + edge_triangle_start_[e + 1]};
+    }
 
     // --- validity queries (work on any input) -------------------------------------------
     std::vector<int> non_manifold_edges() const;     // edges with more than two triangles
-    std::vector<int> non_manifold_vertices() const;  // vertices whose fan is not one disc/half-disc
+    // Vertices whose fan is not one disc/half-disc. Computed once, on first use (like
+    // is_orientable(): genus() and every validity check ask again).
+    const std::vector<int>& non_manifold_vertices() const;
     std::vector<int> unreferenced_vertices() const;
     // Edges whose two triangles traverse them in the same direction.
     std::vector<int> inconsistently_oriented_edges() const;
@@ -62,16 +69,22 @@ private:
     void build_edges();
     void build_components();
     void build_boundary();
+    std::vector<int> find_non_manifold_vertices() const;
+    bool find_orientable() const;
 
     Triangles triangles_;
     int num_vertices_;
     std::vector<Edge> edges_;
     std::vector<int> triangle_edges_;
-    std::vector<std::vector<int>> edge_triangles_;
+    // edge_triangles(e) flattened: one array for all edges instead of a vector per edge
+    // (6.4M small vectors at 4M triangles cost ~350 MB and most of the construction time).
+    std::vector<int> edge_triangle_start_, edge_triangle_list_;
     std::vector<int> triangle_component_;
     int num_components_ = 0;
     std::vector<char> boundary_vertex_;
     std::vector<std::vector<int>> boundary_loops_;
+    mutable std::optional<std::vector<int>> non_manifold_vertices_;
+    mutable std::optional<bool> orientable_;
 };
 
 }  // namespace madcones::fem

@@ -7,7 +7,6 @@
 #include <numeric>
 #include <optional>
 #include <sstream>
-#include <unordered_map>
 
 #include "fem/topology.hpp"
 #include "io/mesh_error.hpp"
@@ -189,17 +188,32 @@ std::optional<std::string> structural_problem(const Work& w, const MeshReadOptio
 // written here because the check must run on the raw face list before any halfedge
 // structure exists (OpenMesh would refuse or split such faces while reading).
 int orient_consistently(Work& w) {
-    const int m = w.num_triangles();
-    auto key = [](int a, int b) { return (static_cast<std::uint64_t>(std::min(a, b)) << 32) | static_cast<std::uint32_t>(std::max(a, b)); };
-    std::unordered_map<std::uint64_t, std::array<int, 2>> faces_at;  // edge → its triangles (−1: none)
-    faces_at.reserve(static_cast<size_t>(3 * m));
+    const int m = w.num_triangles(), n = w.num_vertices();
+    // The triangles at each vertex, as one flat array (a hash map from edges to triangles
+    // was 3 s of a 4M-triangle read: a cache miss per lookup). A triangle's neighbour
+    // across edge (a, b) is then the other triangle at a that also has b.
+    std::vector<int> start(static_cast<size_t>(n) + 1, 0), at(3 * static_cast<size_t>(m));
     for (int t = 0; t < m; ++t)
-        for (int c = 0; c < 3; ++c) {
-            auto [it, fresh] = faces_at.try_emplace(key(w.triangles(t, c), w.triangles(t, (c + 1) % 3)), std::array<int, 2>{t, -1});
-            if (fresh) continue;
-            if (it->second[1] >= 0) return -1;
-            it->second[1] = t;
+        for (int c = 0; c < 3; ++c) ++start[w.triangles(t, c) + 1];
+    for (int v = 0; v < n; ++v) start[v + 1] += start[v];
+    {
+        std::vector<int> fill(start.begin(), start.end() - 1);
+        for (int t = 0; t < m; ++t)
+            for (int c = 0; c < 3; ++c) at[fill[w.triangles(t, c)]++] = t;
+    }
+    auto has_vertex = [&w](int t, int v) { return w.triangles(t, 0) == v || w.triangles(t, 1) == v || w.triangles(t, 2) == v; };
+    constexpr int kNonManifold = -2;
+    // The other triangle at edge (a, b) of t: −1 if none, kNonManifold if more than one.
+    auto across = [&](int t, int a, int b) {
+        int other = -1;
+        for (int k = start[a]; k < start[a + 1]; ++k) {
+            const int s = at[k];
+            if (s == t || !has_vertex(s, b)) continue;
+            if (other >= 0) return kNonManifold;
+            other = s;
         }
+        return other;
+    };
     // +1 if triangle t traverses a → b, −1 if b → a.
     auto direction = [&w](int t, int a, int b) {
         for (int c = 0; c < 3; ++c)
@@ -216,8 +230,8 @@ int orient_consistently(Work& w) {
             const int t = piece[q];
             for (int c = 0; c < 3; ++c) {
                 const int a = w.triangles(t, c), b = w.triangles(t, (c + 1) % 3);
-                const auto& pair = faces_at.at(key(a, b));
-                const int s = pair[0] == t ? pair[1] : pair[0];
+                const int s = across(t, a, b);
+                if (s == kNonManifold) return -1;
                 if (s < 0) continue;
                 // Consistent after flipping: opposite directions, so equal ones need one flip.
                 const int want = flip[t] ^ (direction(t, a, b) == direction(s, a, b) ? 1 : 0);
