@@ -205,6 +205,9 @@ bool Topology::is_orientable() const {
 }
 
 bool Topology::find_orientable() const {
+    // Triangles that already agree at every edge are an orientation: the usual case (every
+    // mesh the reader returns), answered by one pass over the edges instead of a traversal.
+    if (inconsistently_oriented_edges().empty()) return true;
     // Propagate a flip flag across manifold edges; a contradiction means no orientation exists.
     std::vector<int> flip(num_triangles(), -1);
     for (int seed = 0; seed < num_triangles(); ++seed) {
