@@ -12,6 +12,7 @@ add_library(control
   eigen_backend.cpp
   petsc_session.cpp
   petsc_backend.cpp
+  petsc_ksp_defaults.cpp
   petsc_state_factor.cpp
   semismooth_newton.cpp
   state_solve.cpp

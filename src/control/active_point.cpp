@@ -97,10 +97,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     }
 
     SolveResult result;
-    if (op.factorization() == StateFactorization::petsc)
-        result.backend = op.symmetric() ? "active-point (MUMPS Cholesky of A over the MPI ranks)" : "active-point (MUMPS LU of A over the MPI ranks)";
-    else
-        result.backend = op.symmetric() ? "active-point (CHOLMOD Cholesky of A)" : "active-point (sparse LU of A)";
+    result.backend = "active-point (" + op.description() + ")";
     double nu = 0;
     Vector mu = Vector::Zero(n);
     UpdatableCholesky factor;  // of the free atoms' Gram block, kept across support problems

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "control/petsc_ksp_defaults.hpp"
 #include "control/petsc_session.hpp"
 
 namespace madcones::control {
@@ -60,12 +61,6 @@ int find_entry(const SparseMatrix& m, int row, int col) {
     const int* end = m.innerIndexPtr() + m.outerIndexPtr()[col + 1];
     const int* it = std::lower_bound(begin, end, row);
     return (it != end && *it == row) ? static_cast<int>(it - m.innerIndexPtr()) : -1;
-}
-
-bool is_factor_pc(PC pc) {
-    PetscBool factor = PETSC_FALSE;
-    MADCONES_PETSC_CHECK(PetscObjectTypeCompareAny(reinterpret_cast<PetscObject>(pc), &factor, PCCHOLESKY, PCLU, ""));
-    return factor == PETSC_TRUE;
 }
 
 }  // namespace
@@ -145,22 +140,7 @@ void PetscBackend::setup(const ControlProblem& problem) {
     // Defaults first, then the options database: a direct Cholesky by MUMPS, which handles
     // both SeqAIJ and MPIAIJ; tight tolerances in case an iterative method is chosen.
     MADCONES_PETSC_CHECK(KSPCreate(comm, &s.ksp));
-    MADCONES_PETSC_CHECK(KSPSetOptionsPrefix(s.ksp, prefix_.c_str()));
-    MADCONES_PETSC_CHECK(KSPSetType(s.ksp, KSPPREONLY));
-    PC pc = nullptr;
-    MADCONES_PETSC_CHECK(KSPGetPC(s.ksp, &pc));
-    MADCONES_PETSC_CHECK(PCSetType(pc, PCCHOLESKY));
-    MADCONES_PETSC_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-    MADCONES_PETSC_CHECK(KSPSetTolerances(s.ksp, 1e-14, 1e-300, PETSC_DEFAULT, 10000));
-    MADCONES_PETSC_CHECK(KSPSetFromOptions(s.ksp));
-    // A factorisation PC picked by option (e.g. -madcones_pc_type lu) starts without a solver
-    // type; default it to MUMPS too unless the user named one (PETSc's own LU/Cholesky is
-    // serial only).
-    if (is_factor_pc(pc)) {
-        PetscBool named = PETSC_FALSE;
-        MADCONES_PETSC_CHECK(PetscOptionsHasName(nullptr, prefix_.c_str(), "-pc_factor_mat_solver_type", &named));
-        if (!named) MADCONES_PETSC_CHECK(PCFactorSetMatSolverType(pc, MATSOLVERMUMPS));
-    }
+    configure_ksp_from_options(s.ksp, prefix_, true);
     impl_ = std::move(impl);
 }
 

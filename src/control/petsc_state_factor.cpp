@@ -1,17 +1,20 @@
 #include "control/petsc_state_factor.hpp"
 
-#include <petscmat.h>
+#include <petscksp.h>
 
 #include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
 
+#include "control/petsc_ksp_defaults.hpp"
 #include "control/petsc_session.hpp"
 
 namespace madcones::control {
 
 namespace {
+constexpr const char* kOptionsPrefix = "madcones_state_";
+
 // Destroys a PETSc Mat or Vec when leaving scope, also when a PETSc call throws.
 struct MatGuard {
     Mat m = nullptr;
@@ -31,13 +34,15 @@ static_assert(std::is_same_v<PetscScalar, double> && std::is_same_v<PetscInt, in
               "the PETSc state factorisation needs real double PETSc with 32-bit PetscInt");
 
 struct PetscStateFactor::Impl {
-    Mat matrix = nullptr, factor = nullptr;
+    Mat matrix = nullptr;
+    KSP ksp = nullptr;
+    Mat factor = nullptr;  // the PC's factor when the KSP is preonly + a factorisation (not owned)
     PetscInt n = 0, row_begin = 0, row_end = 0;
     std::vector<int> counts, offsets;  // owned rows per rank, and where they start
 
     ~Impl() {
         if (PetscSession::is_initialized()) {
-            MatDestroy(&factor);
+            KSPDestroy(&ksp);
             MatDestroy(&matrix);
         }
     }
@@ -95,34 +100,69 @@ PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl
     MADCONES_PETSC_CHECK(MatAssemblyBegin(s.matrix, MAT_FINAL_ASSEMBLY));
     MADCONES_PETSC_CHECK(MatAssemblyEnd(s.matrix, MAT_FINAL_ASSEMBLY));
 
-    cholesky_ = symmetric;
+    symmetric_ = symmetric;
     if (symmetric) {
         MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_SYMMETRIC, PETSC_TRUE));
         MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_SPD, PETSC_TRUE));
     }
-    const MatFactorType type = symmetric ? MAT_FACTOR_CHOLESKY : MAT_FACTOR_LU;
-    MADCONES_PETSC_CHECK(MatGetFactor(s.matrix, MATSOLVERMUMPS, type, &s.factor));
-    MatFactorInfo info;
-    MADCONES_PETSC_CHECK(MatFactorInfoInitialize(&info));
-    if (symmetric) {
-        MADCONES_PETSC_CHECK(MatCholeskyFactorSymbolic(s.factor, s.matrix, nullptr, &info));
-        MADCONES_PETSC_CHECK(MatCholeskyFactorNumeric(s.factor, s.matrix, &info));
-    } else {
-        MADCONES_PETSC_CHECK(MatLUFactorSymbolic(s.factor, s.matrix, nullptr, nullptr, &info));
-        MADCONES_PETSC_CHECK(MatLUFactorNumeric(s.factor, s.matrix, &info));
+    // MUMPS's Cholesky (LU) by default; -madcones_state_ksp_type cg -madcones_state_pc_type
+    // gamg and any other choice from the options database instead (petsc_ksp_defaults.hpp).
+    MADCONES_PETSC_CHECK(KSPCreate(comm, &s.ksp));
+    MADCONES_PETSC_CHECK(KSPSetOperators(s.ksp, s.matrix, s.matrix));
+    configure_ksp_from_options(s.ksp, kOptionsPrefix, symmetric);
+    MADCONES_PETSC_CHECK(KSPSetUp(s.ksp));
+    PC pc = nullptr;
+    MADCONES_PETSC_CHECK(KSPGetPC(s.ksp, &pc));
+    PCFailedReason failed = PC_NOERROR;
+    MADCONES_PETSC_CHECK(PCGetFailedReason(pc, &failed));
+    if (failed != PC_NOERROR)
+        throw std::runtime_error(std::string("PETSc could not set up the state operator's solver (") +
+                                 (symmetric ? "symmetric" : "non-symmetric") + "; preconditioner: " + PCFailedReasons[failed] + ")");
+    KSPType ksp_type = nullptr;
+    MADCONES_PETSC_CHECK(KSPGetType(s.ksp, &ksp_type));
+    PetscBool preonly = PETSC_FALSE;
+    MADCONES_PETSC_CHECK(PetscStrcmp(ksp_type, KSPPREONLY, &preonly));
+    const char* pc_type = nullptr;
+    MADCONES_PETSC_CHECK(PCGetType(pc, &pc_type));
+    description_ = std::string(ksp_type) + " + " + pc_type;
+    if (preonly && is_factor_pc(pc)) {
+        MADCONES_PETSC_CHECK(PCFactorGetMatrix(pc, &s.factor));
+        MatFactorError error = MAT_FACTOR_NOERROR;
+        MADCONES_PETSC_CHECK(MatFactorGetError(s.factor, &error));
+        if (error != MAT_FACTOR_NOERROR)
+            throw std::runtime_error(std::string("MUMPS could not factorise the state operator (") +
+                                     (symmetric ? "Cholesky" : "LU") + ", PETSc MatFactorError " + std::to_string(error) + ")");
+        MatSolverType solver = nullptr;
+        MADCONES_PETSC_CHECK(PCFactorGetMatSolverType(pc, &solver));
+        PetscBool mumps = PETSC_FALSE;
+        MADCONES_PETSC_CHECK(PetscStrcmp(solver, MATSOLVERMUMPS, &mumps));
+        description_ = std::string(solver) + (symmetric ? " Cholesky" : " LU");
+        if (mumps) {
+            description_ = symmetric ? "MUMPS Cholesky" : "MUMPS LU";
+            PetscInt entries = 0;
+            MADCONES_PETSC_CHECK(MatMumpsGetInfog(s.factor, 29, &entries));
+            // MUMPS gives INFOG(29) in millions, negated, once it exceeds what an int holds.
+            factor_nonzeros_ = entries >= 0 ? static_cast<double>(entries) : -1e6 * static_cast<double>(entries);
+        }
     }
-    MatFactorError error = MAT_FACTOR_NOERROR;
-    MADCONES_PETSC_CHECK(MatFactorGetError(s.factor, &error));
-    if (error != MAT_FACTOR_NOERROR)
-        throw std::runtime_error(std::string("MUMPS could not factorise the state operator (") +
-                                 (symmetric ? "Cholesky" : "LU") + ", PETSc MatFactorError " + std::to_string(error) + ")");
-    PetscInt entries = 0;
-    MADCONES_PETSC_CHECK(MatMumpsGetInfog(s.factor, 29, &entries));
-    // MUMPS gives INFOG(29) in millions, negated, once it exceeds what an int holds.
-    factor_nonzeros_ = entries >= 0 ? static_cast<double>(entries) : -1e6 * static_cast<double>(entries);
 }
 
 PetscStateFactor::~PetscStateFactor() = default;
+
+bool PetscStateFactor::is_factorization() const { return impl_->factor != nullptr; }
+
+void PetscStateFactor::check_converged() const {
+    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
+    MADCONES_PETSC_CHECK(KSPGetConvergedReason(impl_->ksp, &reason));
+    PetscInt iterations = 0;
+    MADCONES_PETSC_CHECK(KSPGetIterationNumber(impl_->ksp, &iterations));
+    iterations_ += iterations;
+    if (reason >= 0) return;  // the same on every rank (KSP decides from global quantities)
+    const char* text = nullptr;
+    MADCONES_PETSC_CHECK(KSPGetConvergedReasonString(impl_->ksp, &text));
+    throw std::runtime_error(std::string("the state operator's solve (") + description_ + ") did not converge: " + text +
+                             " after " + std::to_string(iterations) + " iterations");
+}
 
 Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transposed) const {
     const Impl& s = *impl_;
@@ -130,8 +170,8 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
     if (k == 0) return Eigen::MatrixXd(s.n, 0);  // (MUMPS refuses an empty block)
     const int mine = s.row_end - s.row_begin;
     const MPI_Comm comm = PETSC_COMM_WORLD;
-    if (cholesky_ || !transposed) {
-        // One MatMatSolve for the block (Aᵀ = A for the Cholesky).
+    if (s.factor && (symmetric_ || !transposed)) {
+        // A factorisation: one MatMatSolve for the block (Aᵀ = A when symmetric).
         MatGuard B, X;
         MADCONES_PETSC_CHECK(MatCreateDense(comm, mine, PETSC_DECIDE, s.n, k, nullptr, &B.m));
         double* b = nullptr;
@@ -150,7 +190,8 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
         MADCONES_PETSC_CHECK(MatDenseRestoreArrayRead(X.m, &x));
         return out;
     }
-    // LU, transposed: column by column.
+    // Column by column: an iterative KSP (each solve checked for convergence), or an LU's
+    // transposed solves.
     VecGuard b, x;
     MADCONES_PETSC_CHECK(MatCreateVecs(s.matrix, &x.v, &b.v));
     std::vector<double> local(static_cast<size_t>(mine) * k);
@@ -159,7 +200,11 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
         MADCONES_PETSC_CHECK(VecGetArrayWrite(b.v, &bb));
         for (int i = 0; i < mine; ++i) bb[i] = R(s.row_begin + i, c);
         MADCONES_PETSC_CHECK(VecRestoreArrayWrite(b.v, &bb));
-        MADCONES_PETSC_CHECK(MatSolveTranspose(s.factor, b.v, x.v));
+        if (transposed && !symmetric_)
+            MADCONES_PETSC_CHECK(KSPSolveTranspose(s.ksp, b.v, x.v));
+        else
+            MADCONES_PETSC_CHECK(KSPSolve(s.ksp, b.v, x.v));
+        check_converged();
         const double* xx = nullptr;
         MADCONES_PETSC_CHECK(VecGetArrayRead(x.v, &xx));
         for (int i = 0; i < mine; ++i) local[static_cast<size_t>(c) * mine + i] = xx[i];

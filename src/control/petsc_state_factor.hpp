@@ -8,10 +8,14 @@
 // and solves in parallel, and the solution is gathered to every rank (MPI_Allgatherv), so all
 // ranks continue with the same bits and stay in step in every collective call.
 //
-// A symmetric matrix gets a Cholesky factorisation (MUMPS SYM = 1 for SPD: the matrix is
-// flagged MAT_SPD; the grounded Laplacian of every cone problem), any other an LU, whose
-// transposed solves go column by column through MatSolveTranspose.
+// The solver is a PETSc KSP with the options prefix madcones_state_: by default preonly with
+// MUMPS's Cholesky for a symmetric matrix (flagged MAT_SPD: the grounded Laplacian of every
+// cone problem) and its LU otherwise, whose transposed solves go column by column. Any KSP
+// and PC from the options database replace it, e.g. -madcones_state_ksp_type cg
+// -madcones_state_pc_type gamg (CG with algebraic multigrid, to -madcones_state_ksp_rtol,
+// 1e-14 by default): then every right-hand side is one KSP solve, checked for convergence.
 #include <memory>
+#include <string>
 
 #include "control/linear_algebra.hpp"
 
@@ -29,15 +33,27 @@ public:
     // Collective: X with A X = R (Aᵀ X = R when `transposed`), on every rank.
     Eigen::MatrixXd solve(const Eigen::MatrixXd& R, bool transposed) const;
 
-    bool cholesky() const { return cholesky_; }
-    // Entries of the factors summed over the ranks (MUMPS INFOG(29)).
+    // A direct factorisation (preonly + Cholesky/LU), not an iterative solver.
+    bool is_factorization() const;
+    // A symmetric operator: solves with Aᵀ are solves with A.
+    bool symmetric() const { return symmetric_; }
+    // Entries of the factors summed over the ranks (MUMPS INFOG(29)); 0 for an iterative solver.
     double factor_nonzeros() const { return factor_nonzeros_; }
+    // "MUMPS Cholesky", "MUMPS LU", or the KSP and PC types ("cg + gamg").
+    const std::string& description() const { return description_; }
+    // Krylov iterations summed over every solve so far (0 for a factorisation).
+    long iterations() const { return iterations_; }
 
 private:
+    // Throws std::runtime_error (collectively) if the last KSP solve did not converge.
+    void check_converged() const;
+
     struct Impl;
     std::unique_ptr<Impl> impl_;
-    bool cholesky_ = false;
+    bool symmetric_ = false;
     double factor_nonzeros_ = 0;
+    std::string description_;
+    mutable long iterations_ = 0;
 };
 
 }  // namespace madcones::control

@@ -19,6 +19,11 @@ double StateOperator::factor_nonzeros() const {
     return cholesky_ ? cholesky_->cholmod().lnz : 0.0;
 }
 
+std::string StateOperator::description() const {
+    if (petsc_) return petsc_->description() + (petsc_->is_factorization() ? " of A" : " on A") + " over the MPI ranks";
+    return cholesky_ ? "CHOLMOD Cholesky of A" : "sparse LU of A";
+}
+
 StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>& kernel, StateFactorization how) : kernel_(kernel) {
     SparseMatrix G = A;
     if (kernel_) {
@@ -112,7 +117,7 @@ Eigen::MatrixXd StateOperator::solve_block(Eigen::MatrixXd R) const {
 Vector StateOperator::solve_transposed(Vector v) const { return solve_transposed_block(Eigen::MatrixXd(std::move(v))).col(0); }
 
 Eigen::MatrixXd StateOperator::solve_transposed_block(Eigen::MatrixXd V) const {
-    if (cholesky_ || (petsc_ && petsc_->cholesky())) return solve_block(std::move(V));  // symmetric: the same factorisation
+    if (cholesky_ || (petsc_ && petsc_->symmetric())) return solve_block(std::move(V));  // symmetric: the same factorisation
     if (!petsc_ && !lu_transposed_) {
         lu_transposed_ = std::make_unique<Eigen::SparseLU<SparseMatrix>>(SparseMatrix(grounded_.transpose()));
         ++factorizations_;

@@ -18,6 +18,7 @@
 #include <Eigen/SparseLU>
 #include <memory>
 #include <optional>
+#include <string>
 
 #include "control/linear_algebra.hpp"
 
@@ -49,6 +50,9 @@ public:
     double factor_nonzeros() const;
     double factor_flops() const { return cholesky_ ? cholesky_->cholmod().fl : 0.0; }
     StateFactorization factorization() const { return petsc_ ? StateFactorization::petsc : StateFactorization::cholmod; }
+    // What solves with A: "CHOLMOD Cholesky of A", "sparse LU of A", "MUMPS Cholesky of A
+    // over the MPI ranks", "cg + gamg on A over the MPI ranks", …
+    std::string description() const;
 
     bool has_kernel() const { return kernel_.has_value(); }
     const Vector& kernel() const { return *kernel_; }

@@ -119,3 +119,74 @@ TEST_CASE("petsc state operator: the active-point solver with MUMPS reaches CHOL
     CHECK(b.backend.find("MUMPS") != std::string::npos);
     CHECK(same_on_all_ranks(Eigen::MatrixXd(b.mu)));
 }
+
+namespace {
+// Options for the state operator's KSP for the lifetime of the object (the database is
+// process-wide: later test cases must see the MUMPS default again).
+struct StateOptions {
+    std::vector<std::string> names;
+    explicit StateOptions(std::vector<std::pair<std::string, std::string>> options) {
+        PetscSession::ensure_initialized();
+        for (const auto& [name, value] : options) {
+            PetscOptionsSetValue(nullptr, name.c_str(), value.c_str());
+            names.push_back(name);
+        }
+    }
+    ~StateOptions() {
+        for (const auto& name : names) PetscOptionsClearValue(nullptr, name.c_str());
+    }
+};
+}  // namespace
+
+TEST_CASE("petsc state operator: CG with algebraic multigrid from the options database solves as CHOLMOD does", "[petsc]") {
+    const StateOptions cg({{"-madcones_state_ksp_type", "cg"}, {"-madcones_state_pc_type", "gamg"}});
+    const int n = 400;
+    const SparseMatrix A = ring(n);
+    const Vector z = Vector::Ones(n);
+    const StateOperator serial(A, z), iterative(A, z, StateFactorization::petsc);
+    CHECK(iterative.factor_nonzeros() == 0);  // no factor
+    CHECK(iterative.description() == "cg + gamg on A over the MPI ranks");
+    const Eigen::MatrixXd R = balanced_rhs(n, 4);
+    const Eigen::MatrixXd X = iterative.solve_block(R), Y = serial.solve_block(R);
+    CHECK((X - Y).norm() <= 1e-9 * Y.norm());  // the default rtol 1e-14 of the residual
+    CHECK(X.row(iterative.ground()).norm() == 0.0);
+    CHECK((iterative.solve_transposed_block(R) - X).norm() <= 1e-12 * X.norm());  // symmetric: the same solves
+    CHECK(same_on_all_ranks(X));
+}
+
+TEST_CASE("petsc state operator: an iterative solve that does not converge is an error, not a wrong answer", "[petsc]") {
+    const StateOptions starved({{"-madcones_state_ksp_type", "cg"}, {"-madcones_state_pc_type", "jacobi"}, {"-madcones_state_ksp_max_it", "3"}});
+    const int n = 400;
+    const StateOperator iterative(ring(n), Vector::Ones(n), StateFactorization::petsc);
+    try {
+        (void)iterative.solve(balanced_rhs(n, 1).col(0));
+        FAIL("three CG iterations reached the tolerance");
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        CHECK(what.find("did not converge") != std::string::npos);
+        CHECK(what.find("cg + jacobi") != std::string::npos);
+    }
+}
+
+TEST_CASE("petsc state operator: the active-point optimum with CG + GAMG equals CHOLMOD's", "[petsc]") {
+    const StateOptions cg({{"-madcones_state_ksp_type", "cg"}, {"-madcones_state_pc_type", "gamg"}});
+    const int n = 200;
+    ControlProblem p;
+    p.A = ring(n) * static_cast<double>(n);
+    p.W = Vector::Constant(n, 1.0 / n);
+    p.f.resize(n);
+    for (int i = 0; i < n; ++i) p.f[i] = (0.8 * std::cos(2 * std::numbers::pi * i / n)) / n;
+    p.f[n / 7] += 0.2;
+    p.f[n / 2] -= 0.1;
+    p.kernel = Vector::Ones(n);
+    p.regularizer = std::make_shared<WeightedMeasureNorm>(3e-4, Vector::Ones(n));
+    ActivePointSession cholmod(p), iterative(p, 2e9, StateFactorization::petsc);
+    const SolveResult a = solve_active_point(p, {}, {}, &cholmod), b = solve_active_point(p, {}, {}, &iterative);
+    REQUIRE(a.converged);
+    REQUIRE(b.converged);
+    CHECK(std::abs(a.certificate.primal - b.certificate.primal) <= 1e-9 * std::abs(a.certificate.primal));
+    CHECK(std::abs(b.certificate.relative_gap()) <= 1e-9);
+    CHECK((a.mu - b.mu).lpNorm<Eigen::Infinity>() <= 1e-6 * a.mu.lpNorm<Eigen::Infinity>());
+    CHECK(b.backend.find("cg + gamg") != std::string::npos);
+    CHECK(same_on_all_ranks(Eigen::MatrixXd(b.mu)));
+}
