@@ -93,9 +93,12 @@ void solve_component(ComponentRun& c, const RunOptions& o, const io::VertexNumbe
     if (o.solver == "pdap" && c.backend == "petsc") opt.factorization = control::StateFactorization::petsc;
     c.budget_mode = o.max_rms_u || o.max_cones;
     if (!o.quiet) {
-        std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, %s %g, backend %s\n", where.c_str(),
-                     c.unit.num_vertices(), c.problem->variant().c_str(),
-                     c.budget_mode ? "cone budget, λ path from" : "λ =", o.lambda, c.backend.c_str());
+        // The active-point solver has no Newton-system backend: name what solves with A.
+        const std::string how = o.solver != "pdap" ? "backend " + c.backend
+                                : c.backend == "petsc" ? "solver pdap, A by PETSc over the MPI ranks"
+                                                       : "solver pdap";
+        std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, %s %g, %s\n", where.c_str(), c.unit.num_vertices(),
+                     c.problem->variant().c_str(), c.budget_mode ? "cone budget, λ path from" : "λ =", o.lambda, how.c_str());
         opt.solver.monitor = print_progress;
     }
     if (c.budget_mode) {
