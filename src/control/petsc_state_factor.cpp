@@ -113,32 +113,37 @@ PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl
     MADCONES_PETSC_CHECK(KSPSetUp(s.ksp));
     PC pc = nullptr;
     MADCONES_PETSC_CHECK(KSPGetPC(s.ksp, &pc));
-    PCFailedReason failed = PC_NOERROR;
-    MADCONES_PETSC_CHECK(PCGetFailedReason(pc, &failed));
-    if (failed != PC_NOERROR)
-        throw std::runtime_error(std::string("PETSc could not set up the state operator's solver (") +
-                                 (symmetric ? "symmetric" : "non-symmetric") + "; preconditioner: " + PCFailedReasons[failed] + ")");
     KSPType ksp_type = nullptr;
     MADCONES_PETSC_CHECK(KSPGetType(s.ksp, &ksp_type));
-    PetscBool preonly = PETSC_FALSE;
-    MADCONES_PETSC_CHECK(PetscStrcmp(ksp_type, KSPPREONLY, &preonly));
     const char* pc_type = nullptr;
     MADCONES_PETSC_CHECK(PCGetType(pc, &pc_type));
+    PetscBool preonly = PETSC_FALSE, lu = PETSC_FALSE;
+    MADCONES_PETSC_CHECK(PetscStrcmp(ksp_type, KSPPREONLY, &preonly));
+    MADCONES_PETSC_CHECK(PetscStrcmp(pc_type, PCLU, &lu));
+    const bool factorisation = is_factor_pc(pc);
+    if (preonly && !factorisation)
+        throw std::runtime_error(std::string("-") + kOptionsPrefix + "ksp_type preonly needs a factorisation as its preconditioner (" +
+                                 pc_type + " would give approximate solves): choose -" + kOptionsPrefix +
+                                 "pc_type cholesky or lu, or an iterative -" + kOptionsPrefix + "ksp_type such as cg");
     description_ = std::string(ksp_type) + " + " + pc_type;
-    if (preonly && is_factor_pc(pc)) {
+    // PETSc reports a failed set-up per rank; every rank must take the same branch (a rank
+    // that threw alone would leave the others waiting in the next collective call).
+    PCFailedReason local_failed = PC_NOERROR;
+    MADCONES_PETSC_CHECK(PCGetFailedReason(pc, &local_failed));
+    int failed = static_cast<int>(local_failed);
+    MPI_Allreduce(MPI_IN_PLACE, &failed, 1, MPI_INT, MPI_MAX, comm);
+    if (failed != PC_NOERROR)
+        throw PetscStateFactorFailure(std::string("PETSc could not set up the state operator's solver (") + description_ +
+                                      "; preconditioner: " + PCFailedReasons[failed] + ")");
+    if (preonly && factorisation) {
         MADCONES_PETSC_CHECK(PCFactorGetMatrix(pc, &s.factor));
-        MatFactorError error = MAT_FACTOR_NOERROR;
-        MADCONES_PETSC_CHECK(MatFactorGetError(s.factor, &error));
-        if (error != MAT_FACTOR_NOERROR)
-            throw std::runtime_error(std::string("MUMPS could not factorise the state operator (") +
-                                     (symmetric ? "Cholesky" : "LU") + ", PETSc MatFactorError " + std::to_string(error) + ")");
         MatSolverType solver = nullptr;
         MADCONES_PETSC_CHECK(PCFactorGetMatSolverType(pc, &solver));
+        description_ = std::string(solver) + (lu ? " LU" : " Cholesky");
         PetscBool mumps = PETSC_FALSE;
         MADCONES_PETSC_CHECK(PetscStrcmp(solver, MATSOLVERMUMPS, &mumps));
-        description_ = std::string(solver) + (symmetric ? " Cholesky" : " LU");
         if (mumps) {
-            description_ = symmetric ? "MUMPS Cholesky" : "MUMPS LU";
+            description_ = lu ? "MUMPS LU" : "MUMPS Cholesky";
             PetscInt entries = 0;
             MADCONES_PETSC_CHECK(MatMumpsGetInfog(s.factor, 29, &entries));
             // MUMPS gives INFOG(29) in millions, negated, once it exceeds what an int holds.
@@ -152,16 +157,18 @@ PetscStateFactor::~PetscStateFactor() = default;
 bool PetscStateFactor::is_factorization() const { return impl_->factor != nullptr; }
 
 void PetscStateFactor::check_converged() const {
-    KSPConvergedReason reason = KSP_CONVERGED_ITERATING;
-    MADCONES_PETSC_CHECK(KSPGetConvergedReason(impl_->ksp, &reason));
+    KSPConvergedReason local_reason = KSP_CONVERGED_ITERATING;
+    MADCONES_PETSC_CHECK(KSPGetConvergedReason(impl_->ksp, &local_reason));
     PetscInt iterations = 0;
     MADCONES_PETSC_CHECK(KSPGetIterationNumber(impl_->ksp, &iterations));
     iterations_ += iterations;
-    if (reason >= 0) return;  // the same on every rank (KSP decides from global quantities)
-    const char* text = nullptr;
-    MADCONES_PETSC_CHECK(KSPGetConvergedReasonString(impl_->ksp, &text));
-    throw std::runtime_error(std::string("the state operator's solve (") + description_ + ") did not converge: " + text +
-                             " after " + std::to_string(iterations) + " iterations");
+    // Krylov methods decide from global quantities, but preonly takes its reason from the
+    // rank's own preconditioner: reduce, so that every rank throws or none does.
+    int reason = static_cast<int>(local_reason);
+    MPI_Allreduce(MPI_IN_PLACE, &reason, 1, MPI_INT, MPI_MIN, PETSC_COMM_WORLD);
+    if (reason >= 0) return;
+    throw PetscStateFactorFailure(std::string("the state operator's solve (") + description_ + ") did not converge: " +
+                                  KSPConvergedReasons[reason] + " after " + std::to_string(iterations) + " iterations");
 }
 
 Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transposed) const {

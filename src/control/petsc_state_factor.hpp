@@ -15,16 +15,26 @@
 // -madcones_state_pc_type gamg (CG with algebraic multigrid, to -madcones_state_ksp_rtol,
 // 1e-14 by default): then every right-hand side is one KSP solve, checked for convergence.
 #include <memory>
+#include <stdexcept>
 #include <string>
 
 #include "control/linear_algebra.hpp"
 
 namespace madcones::control {
 
+// The operator could not be factorised or solved (e.g. a Cholesky of a matrix that is not
+// positive definite): StateOperator falls back to an LU. Configuration errors (an unknown
+// option value, PETSc's own errors) are other std::runtime_errors and are not retried.
+struct PetscStateFactorFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
+
 class PetscStateFactor {
 public:
-    // Collective. Throws std::runtime_error (MUMPS's error code in the message) if the
-    // factorisation fails, e.g. for a matrix that is singular or not positive definite.
+    // Collective. Throws PetscStateFactorFailure on every rank alike (the ranks' reasons are
+    // reduced first) if the factorisation fails, e.g. for a matrix that is singular or not
+    // positive definite; std::runtime_error for a KSP that preonly makes inexact (preonly
+    // with a preconditioner that is not a factorisation).
     PetscStateFactor(const SparseMatrix& A, bool symmetric);
     ~PetscStateFactor();
     PetscStateFactor(const PetscStateFactor&) = delete;

@@ -36,12 +36,13 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
     // The one symmetry tolerance of the engine (the low-rank backend requires symmetry too).
     symmetric_ = (G - SparseMatrix(G.transpose())).cwiseAbs().sum() <= 1e-12 * G.cwiseAbs().sum();
     if (how == StateFactorization::petsc) {
-        // The failure of a Cholesky is collective (every rank factorises the same matrix),
-        // so every rank falls back to the LU together.
+        // A failed Cholesky is reported on every rank alike (PetscStateFactor reduces the
+        // ranks' failure reasons), so every rank falls back to the LU together; any other
+        // error (a bad option) is not retried.
         if (symmetric_) {
             try {
                 petsc_ = std::make_unique<PetscStateFactor>(G, true);
-            } catch (const std::runtime_error&) {
+            } catch (const PetscStateFactorFailure&) {
                 symmetric_ = false;
             }
             ++factorizations_;
@@ -49,7 +50,7 @@ StateOperator::StateOperator(const SparseMatrix& A, const std::optional<Vector>&
         if (!petsc_) {
             try {
                 petsc_ = std::make_unique<PetscStateFactor>(G, false);
-            } catch (const std::runtime_error&) {
+            } catch (const PetscStateFactorFailure&) {
                 throw std::runtime_error("the state operator is singular beyond its declared kernel");
             }
             ++factorizations_;

@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace madcones::fem {
@@ -28,7 +30,9 @@ void for_each_corner(const SurfaceMesh& m, F&& f) {
 // vertex, written in compressed column order straight from the topology's edge list. This
 // is what setFromTriplets of per-corner contributions gave (same pattern, and the same
 // values bit for bit when callers sum each entry's contributions in triangle order, as
-// the triplets were), without the 9–12 triplets per triangle it had to store and sort:
+// the triplets were; the sums start from −0.0, the exact additive identity, as Eigen's start
+// from the first value: +0.0 would turn a −0.0 entry, an edge opposite right angles only,
+// into +0.0), without the 9–12 triplets per triangle it had to store and sort:
 // at 4M triangles 0.6 GB and most of the assembly time.
 SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<double>& edge_value, const Vector& diagonal,
                                  const std::vector<char>& on_diagonal) {
@@ -38,6 +42,7 @@ SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<dou
     // (j, i)); the edges are sorted by (v0, v1), so each part fills in increasing row order.
     std::vector<int> below(n, 0), above(n, 0);
     for (const Edge& e : edges) {
+        if (e.v0 == e.v1) throw std::invalid_argument("cotan/mass assembly: a triangle repeats vertex " + std::to_string(e.v0));
         ++below[e.v1];
         ++above[e.v0];
     }
@@ -102,8 +107,8 @@ const SparseMatrix& MeshGeometry::cotan_laplacian() const {
         // L_ij = −½ Σ cot of the corners opposite edge ij, L_ii = −Σ_j L_ij, each sum taken
         // over the triangles in order.
         const CornerAngles& cot = corner_cotangents();
-        std::vector<double> off_diagonal(topology_.num_edges(), 0.0);
-        Vector diagonal = Vector::Zero(mesh_.num_vertices());
+        std::vector<double> off_diagonal(topology_.num_edges(), -0.0);
+        Vector diagonal = Vector::Constant(mesh_.num_vertices(), -0.0);
         std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
             for (int c = 0; c < 3; ++c) {
@@ -134,8 +139,8 @@ const SparseMatrix& MeshGeometry::consistent_mass() const {
     if (!consistent_mass_) {
         // P1 mass: area/12 per edge and triangle, 2·area/12 on the diagonal.
         const Vector& a = triangle_areas();
-        std::vector<double> off_diagonal(topology_.num_edges(), 0.0);
-        Vector diagonal = Vector::Zero(mesh_.num_vertices());
+        std::vector<double> off_diagonal(topology_.num_edges(), -0.0);
+        Vector diagonal = Vector::Constant(mesh_.num_vertices(), -0.0);
         std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
             for (int c = 0; c < 3; ++c) {

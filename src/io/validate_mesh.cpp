@@ -204,7 +204,10 @@ int orient_consistently(Work& w) {
     auto has_vertex = [&w](int t, int v) { return w.triangles(t, 0) == v || w.triangles(t, 1) == v || w.triangles(t, 2) == v; };
     constexpr int kNonManifold = -2;
     // The other triangle at edge (a, b) of t: −1 if none, kNonManifold if more than one.
+    // Scans the smaller of the two fans, so a vertex of huge valence (a fan-triangulated
+    // cap) is not scanned once per edge around it.
     auto across = [&](int t, int a, int b) {
+        if (start[a + 1] - start[a] > start[b + 1] - start[b]) std::swap(a, b);
         int other = -1;
         for (int k = start[a]; k < start[a + 1]; ++k) {
             const int s = at[k];

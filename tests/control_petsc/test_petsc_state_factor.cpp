@@ -190,3 +190,16 @@ TEST_CASE("petsc state operator: the active-point optimum with CG + GAMG equals 
     CHECK(b.backend.find("cg + gamg") != std::string::npos);
     CHECK(same_on_all_ranks(Eigen::MatrixXd(b.mu)));
 }
+
+TEST_CASE("petsc state operator: preonly without a factorisation is refused with the reason, not retried as singular", "[petsc]") {
+    const StateOptions approximate({{"-madcones_state_ksp_type", "preonly"}, {"-madcones_state_pc_type", "jacobi"}});
+    const int n = 100;
+    try {
+        const StateOperator op(ring(n), Vector::Ones(n), StateFactorization::petsc);
+        FAIL("preonly + jacobi was accepted");
+    } catch (const std::runtime_error& e) {
+        const std::string what = e.what();
+        CHECK(what.find("needs a factorisation") != std::string::npos);
+        CHECK(what.find("singular") == std::string::npos);
+    }
+}

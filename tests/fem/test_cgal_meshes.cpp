@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "fem/geometry.hpp"
+#include "triplet_assembly.hpp"
 #include "io/mesh_error.hpp"
 #include "io/read_mesh.hpp"
 
@@ -17,44 +18,6 @@ namespace fs = std::filesystem;
 
 namespace {
 fs::path cgal_dir() { return fs::path(MADCONES_CGAL_MESHES); }
-
-// The textbook assembly the library's edge-wise one replaces: per-corner triplets, summed
-// by Eigen in triangle order. The two must agree bit for bit (same pattern, same sums).
-fem::SparseMatrix triplet_laplacian(const fem::SurfaceMesh& mesh, const fem::MeshGeometry& geo) {
-    std::vector<Eigen::Triplet<double>> trip;
-    for (int t = 0; t < mesh.num_triangles(); ++t)
-        for (int c = 0; c < 3; ++c) {
-            const int i = mesh.triangles(t, (c + 1) % 3), j = mesh.triangles(t, (c + 2) % 3);
-            const double w = 0.5 * geo.corner_cotangents()(t, c);
-            trip.emplace_back(i, j, -w);
-            trip.emplace_back(j, i, -w);
-            trip.emplace_back(i, i, w);
-            trip.emplace_back(j, j, w);
-        }
-    fem::SparseMatrix L(mesh.num_vertices(), mesh.num_vertices());
-    L.setFromTriplets(trip.begin(), trip.end());
-    return L;
-}
-
-fem::SparseMatrix triplet_mass(const fem::SurfaceMesh& mesh, const fem::MeshGeometry& geo) {
-    std::vector<Eigen::Triplet<double>> trip;
-    for (int t = 0; t < mesh.num_triangles(); ++t)
-        for (int r = 0; r < 3; ++r)
-            for (int c = 0; c < 3; ++c)
-                trip.emplace_back(mesh.triangles(t, r), mesh.triangles(t, c), geo.triangle_areas()[t] * (r == c ? 2.0 : 1.0) / 12.0);
-    fem::SparseMatrix M(mesh.num_vertices(), mesh.num_vertices());
-    M.setFromTriplets(trip.begin(), trip.end());
-    return M;
-}
-
-bool identical(const fem::SparseMatrix& a, const fem::SparseMatrix& b) {
-    if (a.rows() != b.rows() || a.cols() != b.cols() || a.nonZeros() != b.nonZeros()) return false;
-    for (int k = 0; k <= a.outerSize(); ++k)
-        if (a.outerIndexPtr()[k] != b.outerIndexPtr()[k]) return false;
-    for (int k = 0; k < a.nonZeros(); ++k)
-        if (a.innerIndexPtr()[k] != b.innerIndexPtr()[k] || a.valuePtr()[k] != b.valuePtr()[k]) return false;
-    return true;
-}
 
 // Topology's edges as a sort of (undirected key, corner) pairs numbers them: increasing
 // (v0, v1), each edge's triangles in corner order.
@@ -118,8 +81,8 @@ TEST_CASE("FEM identities on every manifold libcgal-demo mesh", "[fem][cgal]") {
         CHECK((fem::SparseMatrix(L.transpose()) - L).cwiseAbs().sum() == 0.0);
         CHECK(geo.lumped_mass().sum() == Approx(geo.total_area()).epsilon(1e-12));
         CHECK(geo.consistent_mass().sum() == Approx(geo.total_area()).epsilon(1e-12));
-        CHECK(identical(L, triplet_laplacian(mesh, geo)));
-        CHECK(identical(geo.consistent_mass(), triplet_mass(mesh, geo)));
+        CHECK(test::identical(L, test::triplet_laplacian(mesh, geo)));
+        CHECK(test::identical(geo.consistent_mass(), test::triplet_mass(mesh, geo)));
         CHECK(edges_as_sorted(mesh, top));
         genus_found[path.filename().string()] = top.genus();
         if (path.filename() == "lion-head.off") {

@@ -1,9 +1,11 @@
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <numbers>
 
 #include "fem/geometry.hpp"
 #include "fem/partition.hpp"
 #include "small_meshes.hpp"
+#include "triplet_assembly.hpp"
 
 using namespace madcones;
 
@@ -73,4 +75,22 @@ TEST_CASE("interior/boundary partition and blocks", "[fem][partition]") {
     fem::Vector lx = part.assemble(blk.II * xi + blk.IB * xb, blk.BI * xi + blk.BB * xb);
     CHECK((lx - geo.cotan_laplacian() * x).norm() < 1e-13);
     CHECK((part.assemble(xi, xb) - x).norm() == 0.0);
+}
+
+TEST_CASE("L and M on a grid with right angles equal the triplet assembly bit for bit (signed zeros included)", "[fem][geometry]") {
+    // Edges opposite right angles only have cot = +0, so their entries are −0.0 in the
+    // triplet sum; an accumulator started at +0.0 would store +0.0 instead.
+    const fem::SurfaceMesh mesh = test::grid(6, 5);
+    const fem::Topology top(mesh.triangles, mesh.num_vertices());
+    const fem::MeshGeometry geo(mesh, top);
+    const fem::SparseMatrix reference = test::triplet_laplacian(mesh, geo);
+    int negative_zeros = 0;
+    for (int k = 0; k < reference.nonZeros(); ++k) negative_zeros += reference.valuePtr()[k] == 0.0 && std::signbit(reference.valuePtr()[k]);
+    CHECK(negative_zeros > 0);  // the case this test is about occurs
+    CHECK(test::identical(geo.cotan_laplacian(), reference));
+    CHECK(test::identical(geo.consistent_mass(), test::triplet_mass(mesh, geo)));
+    const fem::SurfaceMesh jittered = test::grid(6, 5, 0.2);
+    const fem::Topology top_j(jittered.triangles, jittered.num_vertices());
+    const fem::MeshGeometry geo_j(jittered, top_j);
+    CHECK(test::identical(geo_j.cotan_laplacian(), test::triplet_laplacian(jittered, geo_j)));
 }
