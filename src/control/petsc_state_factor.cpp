@@ -161,7 +161,6 @@ void PetscStateFactor::check_converged() const {
     MADCONES_PETSC_CHECK(KSPGetConvergedReason(impl_->ksp, &local_reason));
     PetscInt iterations = 0;
     MADCONES_PETSC_CHECK(KSPGetIterationNumber(impl_->ksp, &iterations));
-    iterations_ += iterations;
     // Krylov methods decide from global quantities, but preonly takes its reason from the
     // rank's own preconditioner: reduce, so that every rank throws or none does.
     int reason = static_cast<int>(local_reason);

@@ -51,11 +51,9 @@ public:
     double factor_nonzeros() const { return factor_nonzeros_; }
     // "MUMPS Cholesky", "MUMPS LU", or the KSP and PC types ("cg + gamg").
     const std::string& description() const { return description_; }
-    // Krylov iterations summed over every solve so far (0 for a factorisation).
-    long iterations() const { return iterations_; }
 
 private:
-    // Throws std::runtime_error (collectively) if the last KSP solve did not converge.
+    // Throws PetscStateFactorFailure on every rank if the last KSP solve did not converge.
     void check_converged() const;
 
     struct Impl;
@@ -63,7 +61,6 @@ private:
     bool symmetric_ = false;
     double factor_nonzeros_ = 0;
     std::string description_;
-    mutable long iterations_ = 0;
 };
 
 }  // namespace madcones::control
