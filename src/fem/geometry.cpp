@@ -34,8 +34,7 @@ void for_each_corner(const SurfaceMesh& m, F&& f) {
 // from the first value: +0.0 would turn a −0.0 entry, an edge opposite right angles only,
 // into +0.0), without the 9–12 triplets per triangle it had to store and sort:
 // at 4M triangles 0.6 GB and most of the assembly time.
-SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<double>& edge_value, const Vector& diagonal,
-                                 const std::vector<char>& on_diagonal) {
+SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<double>& edge_value, const Vector& diagonal) {
     const int n = topology.num_vertices();
     const auto& edges = topology.edges();
     // Column j holds its rows < j (edges (i, j)), its diagonal, then its rows > j (edges
@@ -46,6 +45,9 @@ SparseMatrix edge_pattern_matrix(const Topology& topology, const std::vector<dou
         ++below[e.v1];
         ++above[e.v0];
     }
+    // A vertex is referenced exactly when it has an edge (a triangle's three vertices differ).
+    std::vector<char> on_diagonal(n, 0);
+    for (int j = 0; j < n; ++j) on_diagonal[j] = below[j] + above[j] > 0;
     SparseMatrix A(n, n);
     std::vector<int> start(static_cast<size_t>(n) + 1, 0);
     for (int j = 0; j < n; ++j) start[j + 1] = start[j] + below[j] + on_diagonal[j] + above[j];
@@ -109,7 +111,6 @@ const SparseMatrix& MeshGeometry::cotan_laplacian() const {
         const CornerAngles& cot = corner_cotangents();
         std::vector<double> off_diagonal(topology_.num_edges(), -0.0);
         Vector diagonal = Vector::Constant(mesh_.num_vertices(), -0.0);
-        std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
             for (int c = 0; c < 3; ++c) {
                 const int i = mesh_.triangles(t, (c + 1) % 3), j = mesh_.triangles(t, (c + 2) % 3);
@@ -117,9 +118,8 @@ const SparseMatrix& MeshGeometry::cotan_laplacian() const {
                 off_diagonal[topology_.triangle_edge(t, c)] += -w;
                 diagonal[i] += w;
                 diagonal[j] += w;
-                referenced[i] = referenced[j] = 1;
             }
-        laplacian_ = edge_pattern_matrix(topology_, off_diagonal, diagonal, referenced);
+        laplacian_ = edge_pattern_matrix(topology_, off_diagonal, diagonal);
     }
     return *laplacian_;
 }
@@ -141,14 +141,12 @@ const SparseMatrix& MeshGeometry::consistent_mass() const {
         const Vector& a = triangle_areas();
         std::vector<double> off_diagonal(topology_.num_edges(), -0.0);
         Vector diagonal = Vector::Constant(mesh_.num_vertices(), -0.0);
-        std::vector<char> referenced(mesh_.num_vertices(), 0);
         for (int t = 0; t < mesh_.num_triangles(); ++t)
             for (int c = 0; c < 3; ++c) {
                 off_diagonal[topology_.triangle_edge(t, c)] += a[t] * 1.0 / 12.0;
                 diagonal[mesh_.triangles(t, c)] += a[t] * 2.0 / 12.0;
-                referenced[mesh_.triangles(t, c)] = 1;
             }
-        consistent_mass_ = edge_pattern_matrix(topology_, off_diagonal, diagonal, referenced);
+        consistent_mass_ = edge_pattern_matrix(topology_, off_diagonal, diagonal);
     }
     return *consistent_mass_;
 }
