@@ -45,6 +45,23 @@ Eigen::MatrixXd balanced_rhs(int n, int k) {
     return R;
 }
 
+// A closed ring with sources of both signs and a net mass (the kernel balance is active):
+// the active-point solver's test problem, with a sparse optimum of several atoms.
+ControlProblem ring_source_problem(int n) {
+    ControlProblem p;
+    p.A = ring(n) * static_cast<double>(n);  // conductances / h, h = 1/n
+    p.W = Vector::Constant(n, 1.0 / n);
+    p.f.resize(n);
+    for (int i = 0; i < n; ++i)
+        p.f[i] = (0.8 * std::cos(2 * std::numbers::pi * i / n) + 0.3 * std::sin(6 * std::numbers::pi * i / n)) / n;
+    p.f[n / 7] += 0.2;
+    p.f[n / 2] -= 0.1;
+    p.f[(4 * n) / 5] += 0.15;
+    p.kernel = Vector::Ones(n);
+    p.regularizer = std::make_shared<WeightedMeasureNorm>(3e-4, Vector::Ones(n));
+    return p;
+}
+
 // Every rank holds the same bits (the gathered solution is what the replicated engine uses).
 bool same_on_all_ranks(const Eigen::MatrixXd& X) {
     return madcones::test::same_on_all_ranks(madcones::test::fnv1a(X.data(), static_cast<std::size_t>(X.size())));
@@ -93,19 +110,8 @@ TEST_CASE("petsc state operator: a non-symmetric operator gets a MUMPS LU, trans
 }
 
 TEST_CASE("petsc state operator: the active-point solver with MUMPS reaches CHOLMOD's optimum", "[petsc]") {
-    // A closed ring with sources of both signs and a net mass (the kernel balance is active).
     const int n = 200;
-    ControlProblem p;
-    p.A = ring(n) * static_cast<double>(n);  // conductances / h, h = 1/n
-    p.W = Vector::Constant(n, 1.0 / n);
-    p.f.resize(n);
-    for (int i = 0; i < n; ++i)
-        p.f[i] = (0.8 * std::cos(2 * std::numbers::pi * i / n) + 0.3 * std::sin(6 * std::numbers::pi * i / n)) / n;
-    p.f[n / 7] += 0.2;
-    p.f[n / 2] -= 0.1;
-    p.f[(4 * n) / 5] += 0.15;
-    p.kernel = Vector::Ones(n);
-    p.regularizer = std::make_shared<WeightedMeasureNorm>(3e-4, Vector::Ones(n));
+    const ControlProblem p = ring_source_problem(n);
     ActivePointSession cholmod(p), mumps(p, 2e9, StateFactorization::petsc);
     const SolveResult a = solve_active_point(p, {}, {}, &cholmod), b = solve_active_point(p, {}, {}, &mumps);
     REQUIRE(a.converged);
@@ -171,15 +177,7 @@ TEST_CASE("petsc state operator: an iterative solve that does not converge is an
 TEST_CASE("petsc state operator: the active-point optimum with CG + GAMG equals CHOLMOD's", "[petsc]") {
     const StateOptions cg({{"-madcones_state_ksp_type", "cg"}, {"-madcones_state_pc_type", "gamg"}});
     const int n = 200;
-    ControlProblem p;
-    p.A = ring(n) * static_cast<double>(n);
-    p.W = Vector::Constant(n, 1.0 / n);
-    p.f.resize(n);
-    for (int i = 0; i < n; ++i) p.f[i] = (0.8 * std::cos(2 * std::numbers::pi * i / n)) / n;
-    p.f[n / 7] += 0.2;
-    p.f[n / 2] -= 0.1;
-    p.kernel = Vector::Ones(n);
-    p.regularizer = std::make_shared<WeightedMeasureNorm>(3e-4, Vector::Ones(n));
+    const ControlProblem p = ring_source_problem(n);
     ActivePointSession cholmod(p), iterative(p, 2e9, StateFactorization::petsc);
     const SolveResult a = solve_active_point(p, {}, {}, &cholmod), b = solve_active_point(p, {}, {}, &iterative);
     REQUIRE(a.converged);
