@@ -14,6 +14,7 @@ add_library(control
   petsc_backend.cpp
   petsc_ksp_defaults.cpp
   petsc_state_factor.cpp
+  graph_partition.cpp
   semismooth_newton.cpp
   state_solve.cpp
   state_operator.cpp

@@ -1,9 +1,9 @@
 # The PETSc linear-solver backend against the CHOLMOD and Eigen backends, serially and on two
-# MPI ranks. Own main (main.cpp) instead of the shared test_main: PETSc must be initialised
-# before and finalised after the tests. Tests are registered by hand (not catch_discover_tests)
-# because one of them runs under mpirun.
-add_executable(test_control_petsc main.cpp test_petsc_backend.cpp test_petsc_state_factor.cpp)
-target_link_libraries(test_control_petsc PRIVATE control Catch2::Catch2)
+# MPI ranks. Main: petsc_test_main (PETSc initialised before and finalised after the tests).
+# Tests are registered by hand (not catch_discover_tests) because one of them runs under
+# mpirun.
+add_executable(test_control_petsc test_petsc_backend.cpp test_petsc_state_factor.cpp)
+target_link_libraries(test_control_petsc PRIVATE control petsc_test_main)
 
 if(NOT MPIEXEC_EXECUTABLE)
   find_program(MPIEXEC_EXECUTABLE NAMES mpiexec mpirun REQUIRED)

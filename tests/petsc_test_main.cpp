@@ -1,10 +1,11 @@
-// Catch2 main of test_control_petsc. PETSc must be initialised before the tests and finalised
-// after them, so this executable cannot use the shared test_main object.
+// Catch2 main of the test executables that run under mpirun (test_control_petsc,
+// test_distributed). PETSc must be initialised before the tests and finalised after them, so
+// they cannot use the shared test_main object.
 //
-//   test_control_petsc [catch options] [-- petsc options]
+//   test_X [catch options] [-- petsc options]
 //
 // Arguments after "--" go to PETSc only (PETSC_OPTIONS works too). Under mpirun every rank
-// runs every test (the engine is replicated); rank 0 prints Catch's report, other ranks write
+// runs every test (collectively); rank 0 prints Catch's report, other ranks write
 // theirs to a temporary file that is printed only if that rank failed. The exit code is the
 // worst over all ranks.
 #define CATCH_CONFIG_RUNNER
@@ -39,6 +40,7 @@ int main(int argc, char** argv) {
         madcones::control::PetscSession petsc(petsc_argc, petsc_argv);
         PetscLogDefaultBegin();  // event counts let the tests check symbolic-factorisation reuse
         const int rank = madcones::control::PetscSession::rank();
+        const std::string name = std::filesystem::path(argv[0]).filename().string();
 
         Catch::Session session;
         result = session.applyCommandLine(static_cast<int>(catch_args.size()), catch_args.data());
@@ -46,7 +48,7 @@ int main(int argc, char** argv) {
             std::filesystem::path log;
             if (rank != 0) {
                 log = std::filesystem::temp_directory_path() /
-                      ("test_control_petsc.rank" + std::to_string(rank) + "." + std::to_string(::getpid()) + ".log");
+                      (name + ".rank" + std::to_string(rank) + "." + std::to_string(::getpid()) + ".log");
                 session.configData().outputFilename = log.string();
             }
             result = session.run();
@@ -63,7 +65,7 @@ int main(int argc, char** argv) {
         int worst = 0;
         MPI_Allreduce(&result, &worst, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
         if (rank == 0 && worst != result)
-            std::cerr << "test_control_petsc: tests failed on other ranks (their reports are prefixed [rank N])\n";
+            std::cerr << name << ": tests failed on other ranks (their reports are prefixed [rank N])\n";
         result = worst;
     }  // PETSc (and MPI) finalised here
     return result;

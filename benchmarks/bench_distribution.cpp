@@ -1,0 +1,86 @@
+// The mesh distributed over MPI ranks and each rank's rows assembled (fem::distribute_mesh,
+// PT-Scotch through control::partition_graph), with the time and memory of each phase per
+// rank: what the distributed active-point solver pays before its factorisation.
+//
+//   mpirun -n P bench_distribution MESH
+//
+// Phases: read (rank 0 reads and checks the file; the others wait), distribute (graph,
+// partition, parts sent), drop (rank 0 frees the whole mesh), assemble (local topology and
+// geometry, the owned rows of L, the lumped mass and the angle defect). One JSON line per
+// rank and phase: seconds, the resident memory after it and the peak so far (MiB).
+#include <mpi.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "bench_common.hpp"
+#include "control/graph_partition.hpp"
+#include "control/petsc_session.hpp"
+#include "fem/geometry.hpp"
+#include "fem/mesh_distribution.hpp"
+#include "io/read_mesh.hpp"
+
+using namespace madcones;
+
+int main(int argc, char** argv) {
+    if (argc != 2) {
+        std::fprintf(stderr, "usage: mpirun -n P bench_distribution MESH\n");
+        return 2;
+    }
+    control::PetscSession petsc;
+    int rank = 0, ranks = 1;
+    MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &ranks);
+    std::vector<std::string> lines;
+    std::string partitioner;
+    auto record = [&](const char* phase, double seconds, bench::JsonLine extra = {}) {
+        extra.add("rank", rank).add("ranks", ranks).add("phase", phase).add("seconds", seconds);
+        extra.add("rss_mib", bench::current_rss_mib()).add("peak_mib", bench::peak_rss_mib());
+        lines.push_back(extra.str());
+    };
+    try {
+        auto t = bench::Clock::now();
+        std::unique_ptr<fem::SurfaceMesh> whole;
+        if (rank == 0) whole = std::make_unique<fem::SurfaceMesh>(io::read_mesh(argv[1]));
+        MPI_Barrier(MPI_COMM_WORLD);
+        record("read", bench::seconds_since(t));
+        t = bench::Clock::now();
+        fem::DistributedMesh d = fem::distribute_mesh(
+            whole.get(),
+            [&](int first, int rows, std::span<const int> start, std::span<const int> adjacent) {
+                auto p = control::partition_graph(first, rows, start, adjacent);
+                partitioner = p.partitioner;
+                return p.target;
+            },
+            MPI_COMM_WORLD);
+        record("distribute", bench::seconds_since(t),
+               bench::JsonLine()
+                   .add("partitioner", partitioner)
+                   .add("vertices", d.global_vertices())
+                   .add("owned", d.owned)
+                   .add("ghosts", d.ghosts())
+                   .add("local_triangles", d.local.num_triangles()));
+        t = bench::Clock::now();
+        whole.reset();
+        record("drop", bench::seconds_since(t));
+        t = bench::Clock::now();
+        {
+            const fem::Topology top(d.local.triangles, d.local.num_vertices());
+            const fem::MeshGeometry geo(d.local, top);
+            const auto L = fem::owned_rows(geo.cotan_laplacian(), d);
+            const fem::Vector mass = geo.lumped_mass().head(d.owned), defect = geo.angle_defect().head(d.owned);
+            record("assemble", bench::seconds_since(t), bench::JsonLine().add("L_nonzeros", static_cast<long>(L.nonZeros())));
+        }
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "bench_distribution (rank %d): %s\n", rank, e.what());
+        MPI_Abort(MPI_COMM_WORLD, 1);
+    }
+    // Rank by rank, so that the lines do not interleave.
+    for (int r = 0; r < ranks; ++r) {
+        MPI_Barrier(MPI_COMM_WORLD);
+        if (r == rank)
+            for (const auto& l : lines) std::printf("%s\n", l.c_str()), std::fflush(stdout);
+    }
+    return 0;
+}
