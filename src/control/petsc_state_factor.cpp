@@ -67,13 +67,30 @@ struct PetscStateFactor::Impl {
     }
 };
 
-PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl_(std::make_unique<Impl>()) {
+namespace {
+// The rows PETSc's default layout (PETSC_DECIDE) gives this rank, of a replicated matrix.
+Eigen::SparseMatrix<double, Eigen::RowMajor> default_owned_rows(const SparseMatrix& A) {
+    PetscSession::ensure_initialized();
+    PetscInt n = static_cast<PetscInt>(A.rows()), local = PETSC_DECIDE;
+    MADCONES_PETSC_CHECK(PetscSplitOwnership(PETSC_COMM_WORLD, &local, &n));
+    PetscInt end = 0;
+    MPI_Scan(&local, &end, 1, MPIU_INT, MPI_SUM, PETSC_COMM_WORLD);
+    const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = A;
+    return rows.middleRows(end - local, local);
+}
+}  // namespace
+
+PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : PetscStateFactor(default_owned_rows(A), symmetric) {}
+
+PetscStateFactor::PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& rows, bool symmetric)
+    : impl_(std::make_unique<Impl>()) {
     PetscSession::ensure_initialized();
     Impl& s = *impl_;
     const MPI_Comm comm = PETSC_COMM_WORLD;
-    s.n = static_cast<PetscInt>(A.rows());
+    s.n = static_cast<PetscInt>(rows.cols());
+    const int mine = static_cast<int>(rows.rows());
     MADCONES_PETSC_CHECK(MatCreate(comm, &s.matrix));
-    MADCONES_PETSC_CHECK(MatSetSizes(s.matrix, PETSC_DECIDE, PETSC_DECIDE, s.n, s.n));
+    MADCONES_PETSC_CHECK(MatSetSizes(s.matrix, mine, mine, s.n, s.n));
     MADCONES_PETSC_CHECK(MatSetType(s.matrix, MATAIJ));
     MADCONES_PETSC_CHECK(MatSetUp(s.matrix));
     MADCONES_PETSC_CHECK(MatGetOwnershipRange(s.matrix, &s.row_begin, &s.row_end));
@@ -81,21 +98,20 @@ PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl
     MPI_Comm_size(comm, &ranks);
     s.counts.resize(ranks);
     s.offsets.resize(ranks);
-    const int mine = s.row_end - s.row_begin;
     MPI_Allgather(&mine, 1, MPI_INT, s.counts.data(), 1, MPI_INT, comm);
     for (int r = 1; r < ranks; ++r) s.offsets[r] = s.offsets[r - 1] + s.counts[r - 1];
 
     // Owned rows with exact preallocation (entries in the owned column block, and outside).
-    const Eigen::SparseMatrix<double, Eigen::RowMajor> rows = A;
     std::vector<PetscInt> diag(mine, 0), off(mine, 0);
-    for (PetscInt i = s.row_begin; i < s.row_end; ++i)
+    for (int i = 0; i < mine; ++i)
         for (Eigen::SparseMatrix<double, Eigen::RowMajor>::InnerIterator it(rows, i); it; ++it)
-            ++((it.col() >= s.row_begin && it.col() < s.row_end) ? diag : off)[i - s.row_begin];
+            ++((it.col() >= s.row_begin && it.col() < s.row_end) ? diag : off)[i];
     MADCONES_PETSC_CHECK(MatXAIJSetPreallocation(s.matrix, 1, diag.data(), off.data(), nullptr, nullptr));
     MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE));
-    for (PetscInt i = s.row_begin; i < s.row_end; ++i) {
+    for (int i = 0; i < mine; ++i) {
+        const PetscInt row = s.row_begin + i;
         const int begin = rows.outerIndexPtr()[i], count = rows.outerIndexPtr()[i + 1] - begin;
-        MADCONES_PETSC_CHECK(MatSetValues(s.matrix, 1, &i, count, rows.innerIndexPtr() + begin, rows.valuePtr() + begin, INSERT_VALUES));
+        MADCONES_PETSC_CHECK(MatSetValues(s.matrix, 1, &row, count, rows.innerIndexPtr() + begin, rows.valuePtr() + begin, INSERT_VALUES));
     }
     MADCONES_PETSC_CHECK(MatAssemblyBegin(s.matrix, MAT_FINAL_ASSEMBLY));
     MADCONES_PETSC_CHECK(MatAssemblyEnd(s.matrix, MAT_FINAL_ASSEMBLY));
@@ -155,6 +171,7 @@ PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : impl
 PetscStateFactor::~PetscStateFactor() = default;
 
 bool PetscStateFactor::is_factorization() const { return impl_->factor != nullptr; }
+int PetscStateFactor::owned_begin() const { return impl_->row_begin; }
 
 void PetscStateFactor::check_converged() const {
     KSPConvergedReason local_reason = KSP_CONVERGED_ITERATING;
@@ -173,9 +190,22 @@ void PetscStateFactor::check_converged() const {
 Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transposed) const {
     const Impl& s = *impl_;
     const int k = static_cast<int>(R.cols());
-    if (k == 0) return Eigen::MatrixXd(s.n, 0);  // (MUMPS refuses an empty block)
+    if (k == 0) return Eigen::MatrixXd(s.n, 0);
+    const Eigen::MatrixXd X = solve_owned(R.middleRows(s.row_begin, s.row_end - s.row_begin), transposed);
+    return s.gather(X.data(), X.rows(), k);
+}
+
+Eigen::MatrixXd PetscStateFactor::solve_owned(const Eigen::MatrixXd& R, bool transposed) const {
+    const Impl& s = *impl_;
+    const int k = static_cast<int>(R.cols());
     const int mine = s.row_end - s.row_begin;
+    if (R.rows() != mine) throw std::invalid_argument("PetscStateFactor::solve_owned: the block does not have this rank's rows");
+    // Every rank must take the same branch: MUMPS refuses an empty block, so all skip it.
+    int columns = k;
+    MPI_Allreduce(MPI_IN_PLACE, &columns, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+    if (columns == 0) return Eigen::MatrixXd(mine, 0);
     const MPI_Comm comm = PETSC_COMM_WORLD;
+    Eigen::MatrixXd out(mine, k);
     if (s.factor && (symmetric_ || !transposed)) {
         // A factorisation: one MatMatSolve for the block (Aᵀ = A when symmetric).
         MatGuard B, X;
@@ -185,14 +215,15 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
         MADCONES_PETSC_CHECK(MatDenseGetArrayWrite(B.m, &b));
         MADCONES_PETSC_CHECK(MatDenseGetLDA(B.m, &lda));
         for (int c = 0; c < k; ++c)
-            for (int i = 0; i < mine; ++i) b[static_cast<size_t>(c) * lda + i] = R(s.row_begin + i, c);
+            for (int i = 0; i < mine; ++i) b[static_cast<size_t>(c) * lda + i] = R(i, c);
         MADCONES_PETSC_CHECK(MatDenseRestoreArrayWrite(B.m, &b));
         MADCONES_PETSC_CHECK(MatDuplicate(B.m, MAT_DO_NOT_COPY_VALUES, &X.m));
         MADCONES_PETSC_CHECK(MatMatSolve(s.factor, B.m, X.m));
         const double* x = nullptr;
         MADCONES_PETSC_CHECK(MatDenseGetArrayRead(X.m, &x));
         MADCONES_PETSC_CHECK(MatDenseGetLDA(X.m, &lda));
-        Eigen::MatrixXd out = s.gather(x, lda, k);
+        for (int c = 0; c < k; ++c)
+            for (int i = 0; i < mine; ++i) out(i, c) = x[static_cast<size_t>(c) * lda + i];
         MADCONES_PETSC_CHECK(MatDenseRestoreArrayRead(X.m, &x));
         return out;
     }
@@ -200,11 +231,10 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
     // transposed solves.
     VecGuard b, x;
     MADCONES_PETSC_CHECK(MatCreateVecs(s.matrix, &x.v, &b.v));
-    std::vector<double> local(static_cast<size_t>(mine) * k);
     for (int c = 0; c < k; ++c) {
         double* bb = nullptr;
         MADCONES_PETSC_CHECK(VecGetArrayWrite(b.v, &bb));
-        for (int i = 0; i < mine; ++i) bb[i] = R(s.row_begin + i, c);
+        for (int i = 0; i < mine; ++i) bb[i] = R(i, c);
         MADCONES_PETSC_CHECK(VecRestoreArrayWrite(b.v, &bb));
         if (transposed && !symmetric_)
             MADCONES_PETSC_CHECK(KSPSolveTranspose(s.ksp, b.v, x.v));
@@ -213,10 +243,10 @@ Eigen::MatrixXd PetscStateFactor::solve(const Eigen::MatrixXd& R, bool transpose
         check_converged();
         const double* xx = nullptr;
         MADCONES_PETSC_CHECK(VecGetArrayRead(x.v, &xx));
-        for (int i = 0; i < mine; ++i) local[static_cast<size_t>(c) * mine + i] = xx[i];
+        for (int i = 0; i < mine; ++i) out(i, c) = xx[i];
         MADCONES_PETSC_CHECK(VecRestoreArrayRead(x.v, &xx));
     }
-    return s.gather(local.data(), mine, k);
+    return out;
 }
 
 }  // namespace madcones::control

@@ -2,11 +2,13 @@
 // The state operator's factorisation by MUMPS through PETSc, over the ranks of
 // PETSC_COMM_WORLD (StateOperator's `petsc` factorisation; doc/distributed.md).
 //
-// Every rank passes the same (grounded) matrix and the same right-hand sides: the engine
-// is replicated, as with the PETSc backend of the semismooth Newton solver. Each rank
-// inserts only the rows PETSc assigns it (contiguous blocks, PETSC_DECIDE), MUMPS factorises
-// and solves in parallel, and the solution is gathered to every rank (MPI_Allgatherv), so all
-// ranks continue with the same bits and stay in step in every collective call.
+// Two ways to use it. Replicated (StateOperator, the replicated engine): every rank passes the
+// same (grounded) matrix and the same right-hand sides; each rank inserts only the rows PETSc
+// assigns it (contiguous blocks, PETSC_DECIDE), MUMPS factorises and solves in parallel, and
+// the solution is gathered to every rank (MPI_Allgatherv), so all ranks continue with the same
+// bits and stay in step in every collective call. Distributed (distributed_active_point.hpp):
+// each rank passes only its rows, and its rows of the right-hand sides, and gets its rows of
+// the solutions back (solve_owned); no rank ever holds a whole vector.
 //
 // The solver is a PETSc KSP with the options prefix madcones_state_: by default preonly with
 // MUMPS's Cholesky for a symmetric matrix (flagged MAT_SPD: the grounded Laplacian of every
@@ -36,12 +38,19 @@ public:
     // positive definite; std::runtime_error for a KSP that preonly makes inexact (preonly
     // with a preconditioner that is not a factorisation).
     PetscStateFactor(const SparseMatrix& A, bool symmetric);
+    // Distributed: this rank's rows of A (owned × n, global columns), the ranks' rows
+    // consecutive in rank order; nothing else of A is needed on any rank.
+    PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& owned_rows, bool symmetric);
     ~PetscStateFactor();
     PetscStateFactor(const PetscStateFactor&) = delete;
     PetscStateFactor& operator=(const PetscStateFactor&) = delete;
 
     // Collective: X with A X = R (Aᵀ X = R when `transposed`), on every rank.
     Eigen::MatrixXd solve(const Eigen::MatrixXd& R, bool transposed) const;
+    // Collective, distributed: this rank's rows of R in, its rows of X out (no gather). Every
+    // rank passes the same number of columns.
+    Eigen::MatrixXd solve_owned(const Eigen::MatrixXd& R, bool transposed) const;
+    int owned_begin() const;  // the first row this rank owns
 
     // A direct factorisation (preonly + Cholesky/LU), not an iterative solver.
     bool is_factorization() const;

@@ -1,7 +1,8 @@
 # The mesh distributed over MPI ranks (fem/mesh_distribution, control/graph_partition):
-# serially and on two ranks, against the serial assembly on libcgal-demo meshes.
-add_executable(test_distributed test_mesh_distribution.cpp)
-target_link_libraries(test_distributed PRIVATE fem io control petsc_test_main)
+# serially and on two ranks, against the serial assembly on libcgal-demo meshes; and the
+# distributed active-point solver on those meshes' cone problems against the serial solver.
+add_executable(test_distributed test_mesh_distribution.cpp test_distributed_cones.cpp)
+target_link_libraries(test_distributed PRIVATE problems fem io control petsc_test_main)
 target_compile_definitions(test_distributed PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 
 add_test(NAME distributed_serial COMMAND test_distributed)

@@ -1,0 +1,107 @@
+// The distributed active-point solver (control::solve_active_point_distributed on the cone
+// problem of a distributed mesh, problems::make_distributed_cone_problem) against the serial
+// one (control::solve_active_point on problems::make_cone_problem) on libcgal-demo meshes:
+// the same objective to 1e-9 relative, a certified optimum, and the same atoms with the same
+// weights. Serially and under mpirun -n 2.
+#include <catch2/catch.hpp>
+#include <mpi.h>
+
+#include <filesystem>
+#include <map>
+
+#include "control/active_point.hpp"
+#include "control/graph_partition.hpp"
+#include "fem/geometry.hpp"
+#include "fem/mesh_distribution.hpp"
+#include "io/read_mesh.hpp"
+#include "problems/cones/distributed_cones.hpp"
+#include "problems/cones/variant_factory.hpp"
+
+using namespace madcones;
+
+namespace {
+
+fem::SurfaceMesh unit_area_cgal_mesh(const std::string& name) {
+    const std::filesystem::path path = std::filesystem::path(MADCONES_CGAL_MESHES) / name;
+    if (std::string(MADCONES_CGAL_MESHES).empty() || !std::filesystem::exists(path))
+        FAIL("libcgal-demo meshes not configured: run scripts/setup.sh (MADCONES_CGAL_MESHES)");
+    fem::SurfaceMesh mesh = io::read_mesh(path);
+    fem::normalize_to_unit_area(mesh);
+    return mesh;
+}
+
+int world_rank() {
+    int r = 0;
+    MPI_Comm_rank(MPI_COMM_WORLD, &r);
+    return r;
+}
+
+fem::DistributedMesh distribute(const fem::SurfaceMesh& whole) {
+    return fem::distribute_mesh(world_rank() == 0 ? &whole : nullptr,
+                                [](int first, int rows, std::span<const int> start, std::span<const int> adjacent) {
+                                    return control::partition_graph(first, rows, start, adjacent).target;
+                                },
+                                MPI_COMM_WORLD);
+}
+
+}  // namespace
+
+TEST_CASE("the distributed active-point solver finds the serial optimum", "[distributed][cones]") {
+    const std::map<std::string, std::string> expected_variant = {
+        {"cow.off", "closed"}, {"elephant.off", "closed"}, {"mushroom.off", "dirichlet"}, {"lion-head.off", "dirichlet"}};
+    for (const auto& [name, variant] : expected_variant) {
+        INFO(name);
+        const fem::SurfaceMesh whole = unit_area_cgal_mesh(name);
+        const problems::ConeSettings settings;
+
+        // Serial, on every rank (the reference).
+        const fem::Topology top(whole.triangles, whole.num_vertices());
+        const fem::MeshGeometry geo(whole, top);
+        const auto serial_problem = problems::make_cone_problem("auto", geo, settings);
+        REQUIRE(serial_problem->variant() == variant);
+        const control::SolveResult serial = control::solve_active_point(serial_problem->control_problem());
+        REQUIRE(serial.converged);
+        const fem::Vector serial_mu = serial_problem->fields(serial).mu;  // per vertex
+
+        // Distributed.
+        const fem::DistributedMesh d = distribute(whole);
+        const fem::Topology local_top(d.local.triangles, d.local.num_vertices());
+        const fem::MeshGeometry local_geo(d.local, local_top);
+        const problems::DistributedConeProblem dp = problems::make_distributed_cone_problem("auto", d, local_geo, settings);
+        CHECK(dp.variant == variant);
+        const control::DistributedSolveResult dist = control::solve_active_point_distributed(dp.control);
+        REQUIRE(dist.converged);
+        CHECK(dist.certificate.primal == Approx(serial.certificate.primal).epsilon(1e-9));
+        CHECK(std::abs(dist.certificate.relative_gap()) < 1e-9);
+        CHECK(dist.backend.find("over the MPI ranks") != std::string::npos);
+
+        // The atoms, as vertices of the whole mesh: each owner names its own.
+        fem::Vector input_of_control(dp.vertex_of_control.size());
+        for (size_t c = 0; c < dp.vertex_of_control.size(); ++c) input_of_control[c] = d.input[dp.vertex_of_control[c]];
+        const fem::Vector atom_vertices = dp.control.layout.values_at(dist.atoms, input_of_control);
+        fem::Vector dist_mu = fem::Vector::Zero(whole.num_vertices());
+        for (size_t a = 0; a < dist.atoms.size(); ++a) dist_mu[static_cast<int>(atom_vertices[a])] = dist.weights[a];
+        const double scale = serial_mu.cwiseAbs().maxCoeff();
+        CHECK((dist_mu - serial_mu).cwiseAbs().maxCoeff() <= 1e-7 * scale);
+        int serial_atoms = 0;
+        for (int v = 0; v < whole.num_vertices(); ++v) serial_atoms += serial_mu[v] != 0.0;
+        CHECK(static_cast<int>(dist.atoms.size()) == serial_atoms);
+
+        // Every rank's entries of μ agree with the atoms list.
+        double owned_sum = 0;
+        for (int i = 0; i < dist.mu.size(); ++i) owned_sum += dist.mu[i];
+        CHECK(dp.control.layout.sum(owned_sum) == Approx(dist.weights.sum()).epsilon(1e-12));
+    }
+}
+
+TEST_CASE("the distributed cone problem refuses what it does not support, on every rank", "[distributed][cones]") {
+    const fem::SurfaceMesh whole = unit_area_cgal_mesh("cow.off");
+    const fem::DistributedMesh d = distribute(whole);
+    const fem::Topology local_top(d.local.triangles, d.local.num_vertices());
+    const fem::MeshGeometry local_geo(d.local, local_top);
+    problems::ConeSettings s;
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("neumann", d, local_geo, s), Catch::Contains("not neumann"));
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("dirichlet", d, local_geo, s), Catch::Contains("needs a mesh with boundary"));
+    s.free_cones = {3};
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("closed", d, local_geo, s), Catch::Contains("no free cones"));
+}
