@@ -1,13 +1,16 @@
-// The mesh distributed over MPI ranks and each rank's rows assembled (fem::distribute_mesh,
-// PT-Scotch through control::partition_graph), with the time and memory of each phase per
-// rank: what the distributed active-point solver pays before its factorisation.
+// A cone problem solved distributed from end to end, with the time and memory of each phase
+// per rank: the mesh distributed over the MPI ranks (fem::distribute_mesh, PT-Scotch through
+// control::partition_graph), each rank's rows assembled, and the distributed active-point
+// solver (control::solve_active_point_distributed).
 //
-//   mpirun -n P bench_distribution MESH
+//   mpirun -n P bench_distribution MESH [--lambda 0.5] [--no-solve]
 //
-// Phases: read (rank 0 reads and checks the file; the others wait), distribute (graph,
-// partition, parts sent), drop (rank 0 frees the whole mesh), assemble (local topology and
-// geometry, the owned rows of L, the lumped mass and the angle defect). One JSON line per
-// rank and phase: seconds, the resident memory after it and the peak so far (MiB).
+// Phases: read (rank 0 reads and checks the file and scales it to unit area; the others
+// wait), distribute (graph, partition, parts sent), drop (rank 0 frees the whole mesh),
+// problem (local topology and geometry, the owned rows of L, the lumped mass and the angle
+// defect: the cone problem's rows), solve (factorisation and the active-point iterations).
+// One JSON line per rank and phase: seconds, the resident memory after it and the peak so far
+// (MiB); the solve's line has the objective, the gap and the atoms.
 #include <mpi.h>
 
 #include <cstdio>
@@ -20,12 +23,23 @@
 #include "fem/geometry.hpp"
 #include "fem/mesh_distribution.hpp"
 #include "io/read_mesh.hpp"
+#include "problems/cones/distributed_cones.hpp"
 
 using namespace madcones;
 
 int main(int argc, char** argv) {
-    if (argc != 2) {
-        std::fprintf(stderr, "usage: mpirun -n P bench_distribution MESH\n");
+    std::string path;
+    problems::ConeSettings settings;
+    bool solve = true;
+    for (int i = 1; i < argc; ++i) {
+        const std::string a = argv[i];
+        if (a == "--lambda" && i + 1 < argc) settings.lambda = std::stod(argv[++i]);
+        else if (a == "--no-solve") solve = false;
+        else if (path.empty() && a[0] != '-') path = a;
+        else path.clear(), i = argc;
+    }
+    if (path.empty()) {
+        std::fprintf(stderr, "usage: mpirun -n P bench_distribution MESH [--lambda 0.5] [--no-solve]\n");
         return 2;
     }
     control::PetscSession petsc;
@@ -42,7 +56,10 @@ int main(int argc, char** argv) {
     try {
         auto t = bench::Clock::now();
         std::unique_ptr<fem::SurfaceMesh> whole;
-        if (rank == 0) whole = std::make_unique<fem::SurfaceMesh>(io::read_mesh(argv[1]));
+        if (rank == 0) {
+            whole = std::make_unique<fem::SurfaceMesh>(io::read_mesh(path));
+            fem::normalize_to_unit_area(*whole);
+        }
         MPI_Barrier(MPI_COMM_WORLD);
         record("read", bench::seconds_since(t));
         t = bench::Clock::now();
@@ -65,12 +82,22 @@ int main(int argc, char** argv) {
         whole.reset();
         record("drop", bench::seconds_since(t));
         t = bench::Clock::now();
-        {
-            const fem::Topology top(d.local.triangles, d.local.num_vertices());
-            const fem::MeshGeometry geo(d.local, top);
-            const auto L = fem::owned_rows(geo.cotan_laplacian(), d);
-            const fem::Vector mass = geo.lumped_mass().head(d.owned), defect = geo.angle_defect().head(d.owned);
-            record("assemble", bench::seconds_since(t), bench::JsonLine().add("L_nonzeros", static_cast<long>(L.nonZeros())));
+        const fem::Topology top(d.local.triangles, d.local.num_vertices());
+        const fem::MeshGeometry geo(d.local, top);
+        const problems::DistributedConeProblem problem = problems::make_distributed_cone_problem("auto", d, geo, settings);
+        record("problem", bench::seconds_since(t),
+               bench::JsonLine().add("variant", problem.variant).add("A_nonzeros", static_cast<long>(problem.control.A->nonZeros())));
+        if (solve) {
+            t = bench::Clock::now();
+            const control::DistributedSolveResult r = control::solve_active_point_distributed(problem.control);
+            record("solve", bench::seconds_since(t),
+                   bench::JsonLine()
+                       .add("converged", r.converged)
+                       .add("objective", r.certificate.primal)
+                       .add("relative_gap", r.certificate.relative_gap())
+                       .add("atoms", static_cast<int>(r.atoms.size()))
+                       .add("rhs_solves", r.rhs_solves)
+                       .add("backend", r.backend));
         }
     } catch (const std::exception& e) {
         std::fprintf(stderr, "bench_distribution (rank %d): %s\n", rank, e.what());

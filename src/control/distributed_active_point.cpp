@@ -6,6 +6,7 @@
 #include <limits>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <stdexcept>
 
 #include "control/distributed_responses.hpp"
@@ -27,7 +28,7 @@ double prox_l1_box(double c, double lo, double hi, double v) {
 void check_scope(const DistributedControlProblem& p) {
     const int owned = p.layout.owned();
     std::string why;
-    if (p.A.rows() != owned || p.A.cols() != p.layout.size()) why = "A's rows do not match the layout";
+    if (!p.A || p.A->rows() != owned || p.A->cols() != p.layout.size()) why = "A's rows do not match the layout";
     else if (p.W.size() != owned || p.f.size() != owned || p.cost.size() != owned || p.lower.size() != owned ||
              p.upper.size() != owned || (p.kernel && p.kernel->size() != owned))
         why = "a vector does not have this rank's entries";
@@ -92,14 +93,18 @@ Certificate certify_distributed(const DistributedControlProblem& p, const GhostV
     return c;
 }
 
-DistributedSolveResult solve_active_point_distributed(const DistributedControlProblem& p, const ActivePointOptions& options) {
+DistributedSolveResult solve_active_point_distributed(const DistributedControlProblem& p, const ActivePointOptions& options,
+                                                      DistributedResponses* shared, const std::vector<int>& start_atoms) {
     const auto t0 = Clock::now();
     auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
     check_scope(p);
     const DistributedLayout& layout = p.layout;
     const int owned = layout.owned(), first = layout.first(), N = layout.size();
-    const GhostValues ghosts(layout, p.A);
-    DistributedResponses responses(layout, p.A, p.W, p.f, p.kernel);
+    const GhostValues ghosts(layout, *p.A);
+    std::unique_ptr<DistributedResponses> own;
+    if (!shared) own = std::make_unique<DistributedResponses>(layout, *p.A, p.W, p.f, p.kernel);
+    DistributedResponses& responses = shared ? *shared : *own;
+    const int rhs_solves_before = responses.rhs_solves();
     const bool balance = p.kernel.has_value();
     const double beta = balance ? layout.sum(p.kernel->dot(p.f)) : 0.0;
     const double scale = std::max(layout.max(owned ? p.f.lpNorm<Eigen::Infinity>() : 0.0), 1e-300);
@@ -137,6 +142,7 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
         std::vector<int> all = gather_largest(free_sites, static_cast<size_t>(count));
         std::sort(all.begin(), all.end());
         add_all(all);
+        add_all(start_atoms);
     }
     if (balance && beta != 0.0) {
         // Enough atoms to carry the kernel balance, in the order of β f_i / z_i (largest first).
@@ -164,7 +170,7 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
     }
 
     DistributedSolveResult result;
-    result.backend = "distributed active-point (" + responses.description() + " of A over the MPI ranks)";
+    result.backend = "distributed active-point (" + responses.description() + " over the MPI ranks)";
     double nu = 0;
     Vector mu = Vector::Zero(owned);
     UpdatableCholesky factor;
@@ -304,7 +310,7 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
     }
     result.atoms = support;
     result.weights = x_support;
-    result.rhs_solves = responses.rhs_solves();
+    result.rhs_solves = responses.rhs_solves() - rhs_solves_before;
     result.seconds = elapsed();
     return result;
 }

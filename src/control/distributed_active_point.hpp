@@ -13,6 +13,7 @@
 // Scope (what the cone problems' default runs need): y_d = 0, A symmetric, nodal controls,
 // W > 0, the weighted measure norm with bounds; no warm start, no session shared between
 // solves, no Gram memory cap.
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -25,7 +26,9 @@ namespace madcones::control {
 
 struct DistributedControlProblem {
     DistributedLayout layout;
-    Eigen::SparseMatrix<double, Eigen::RowMajor> A;  // this rank's rows, global columns
+    // This rank's rows, global columns; shared by problems that differ only in their
+    // regularizer (a re-optimisation on a fixed support), so it is never copied.
+    std::shared_ptr<const Eigen::SparseMatrix<double, Eigen::RowMajor>> A;
     Vector W, f;                                     // this rank's entries
     std::optional<Vector> kernel;                    // z's entries here, if A is singular
     Vector cost, lower, upper;                       // the regularizer Σ cost_i|μ_i|, lower ≤ μ ≤ upper
@@ -45,9 +48,17 @@ struct DistributedSolveResult {
     std::string backend;
 };
 
+class DistributedResponses;
+
 // Collective. Throws std::invalid_argument (on every rank) for data outside the scope above.
+// `responses`, if given, supplies the factorisation and the Gram matrix (and keeps what this
+// solve adds): it must have been made for this problem's A, W, f and kernel — problems that
+// differ only in cost and bounds (a re-optimisation on a fixed support) share it. The solve
+// starts from the free sites and `start_atoms` (global indices, the same on every rank).
 DistributedSolveResult solve_active_point_distributed(const DistributedControlProblem& problem,
-                                                      const ActivePointOptions& options = {});
+                                                      const ActivePointOptions& options = {},
+                                                      DistributedResponses* responses = nullptr,
+                                                      const std::vector<int>& start_atoms = {});
 
 // The certificate of (u, φ, μ) from this rank's entries (collective); `ghosts` serves A's rows.
 Certificate certify_distributed(const DistributedControlProblem& problem, const GhostValues& ghosts, const Vector& u,

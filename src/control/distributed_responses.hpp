@@ -35,7 +35,8 @@ public:
     int ground() const { return ground_; }
     int rhs_solves() const { return rhs_solves_; }
     int met() const { return static_cast<int>(atom_of_slot_.size()); }
-    const std::string& description() const { return factor_->description(); }
+    // What solves with A: "MUMPS Cholesky of A", "cg + gamg on A", ...
+    std::string description() const { return factor_->description() + (factor_->is_factorization() ? " of A" : " on A"); }
 
 private:
     void balance(Eigen::MatrixXd& R) const;

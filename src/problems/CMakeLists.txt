@@ -18,6 +18,7 @@ add_library(problems
   cones/rms_log_scale.cpp cones/removal_model.cpp cones/cone_budget.cpp cones/cone_budget_file.cpp
   cones/reweighting.cpp
   cones/distributed_cones.cpp
+  cones/distributed_cone_solver.cpp
   flattening/cone_layout.cpp flattening/flattening.cpp flattening/flattening_file.cpp flattening/scale_factor.cpp flattening/discrete_conformal.cpp flattening/untangle.cpp
   source_placement.cpp
 )

@@ -14,6 +14,8 @@
 #include "fem/geometry.hpp"
 #include "fem/mesh_distribution.hpp"
 #include "io/read_mesh.hpp"
+#include "control/backend_factory.hpp"
+#include "problems/cones/distributed_cone_solver.hpp"
 #include "problems/cones/distributed_cones.hpp"
 #include "problems/cones/variant_factory.hpp"
 
@@ -91,6 +93,50 @@ TEST_CASE("the distributed active-point solver finds the serial optimum", "[dist
         double owned_sum = 0;
         for (int i = 0; i < dist.mu.size(); ++i) owned_sum += dist.mu[i];
         CHECK(dp.control.layout.sum(owned_sum) == Approx(dist.weights.sum()).epsilon(1e-12));
+    }
+}
+
+TEST_CASE("solve_cones_distributed gives solve_cones' raw, merged and final cones", "[distributed][cones]") {
+    // elephant: 40 atoms in clusters that merge; cow: 8 final cones; lion-head: a cluster of
+    // three on the Dirichlet disc.
+    for (const std::string name : {"cow.off", "elephant.off", "lion-head.off", "mushroom.off"}) {
+        INFO(name);
+        const fem::SurfaceMesh whole = unit_area_cgal_mesh(name);
+        const fem::Topology top(whole.triangles, whole.num_vertices());
+        const fem::MeshGeometry geo(whole, top);
+        const auto serial_problem = problems::make_cone_problem("auto", geo, {});
+        auto backend = control::make_backend("cholmod");
+        problems::ConeSolveOptions opt;
+        opt.method = "pdap";
+        const problems::ConeResult serial = problems::solve_cones(*serial_problem, *backend, opt);
+
+        const fem::DistributedMesh d = distribute(whole);
+        const fem::Topology local_top(d.local.triangles, d.local.num_vertices());
+        const fem::MeshGeometry local_geo(d.local, local_top);
+        const auto dp = problems::make_distributed_cone_problem("auto", d, local_geo, {});
+        const problems::DistributedConeResult dist = problems::solve_cones_distributed(dp, d, opt);
+
+        auto same_cones = [](const std::vector<problems::Cone>& a, const std::vector<problems::Cone>& b) {
+            if (a.size() != b.size()) return false;
+            for (size_t k = 0; k < a.size(); ++k)
+                if (a[k].vertex != b[k].vertex || std::abs(a[k].angle - b[k].angle) > 1e-8 * (1 + std::abs(b[k].angle))) return false;
+            return true;
+        };
+        CHECK(same_cones(dist.raw, serial.raw.cones));
+        CHECK(same_cones(dist.merged, serial.merged.cones));
+        REQUIRE(serial.reoptimized.has_value());
+        CHECK(dist.reoptimized);
+        CHECK(same_cones(dist.final_cones, serial.reoptimized->cones));
+        CHECK(dist.raw_energy == Approx(serial.raw.energy).epsilon(1e-9));
+        CHECK(dist.merged_energy == Approx(serial.merged.energy).epsilon(1e-9));
+        CHECK(dist.final_energy == Approx(serial.reoptimized->energy).epsilon(1e-9));
+        REQUIRE(dist.clusters.size() == serial.clusters.size());
+        for (size_t k = 0; k < dist.clusters.size(); ++k) {
+            CHECK(dist.clusters[k].members == serial.clusters[k].members);
+            CHECK(dist.clusters[k].merge == serial.clusters[k].merge);
+            CHECK(dist.clusters[k].merged.vertex == serial.clusters[k].merged.vertex);
+        }
+        UNSCOPED_INFO(name << ": " << dist.raw.size() << " raw, " << dist.merged.size() << " merged, " << dist.final_cones.size() << " final cones");
     }
 }
 

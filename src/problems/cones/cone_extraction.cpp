@@ -120,24 +120,60 @@ std::vector<ConeCluster> cover(const std::vector<Cone>& group, double radius, co
 
 }  // namespace
 
-std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry, double radius) {
-    const auto ring = geometry.topology().vertex_neighbours();
-    std::unordered_map<int, int> index;  // vertex → position in `cones`
-    for (int k = 0; k < static_cast<int>(cones.size()); ++k) index[cones[k].vertex] = k;
-    fem::UnionFind uf(static_cast<int>(cones.size()));
-    for (int k = 0; k < static_cast<int>(cones.size()); ++k)
-        for (int w : ring[cones[k].vertex]) {
+ConeGraph cone_graph(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry) {
+    ConeGraph g;
+    for (const Cone& c : cones) g.vertex.push_back(c.vertex);
+    std::sort(g.vertex.begin(), g.vertex.end());
+    g.vertex.erase(std::unique(g.vertex.begin(), g.vertex.end()), g.vertex.end());
+    std::unordered_map<int, int> entry;
+    for (int k = 0; k < static_cast<int>(g.vertex.size()); ++k) entry[g.vertex[k]] = k;
+    const auto& top = geometry.topology();
+    const auto& mesh = geometry.mesh();
+    g.positions.resize(static_cast<Eigen::Index>(g.vertex.size()), 3);
+    g.ring.resize(g.vertex.size());
+    const auto rings = top.vertex_neighbours();
+    for (int k = 0; k < static_cast<int>(g.vertex.size()); ++k) {
+        g.positions.row(k) = mesh.positions.row(g.vertex[k]);
+        for (int w : rings[g.vertex[k]])
+            if (const auto it = entry.find(w); it != entry.end()) g.ring[k].push_back(it->second);
+    }
+    return g;
+}
+
+std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const ConeGraph& graph, double radius) {
+    // Cluster on the graph's own numbering (entries of graph.vertex, ascending like the
+    // vertices, so every order and tie-break is the vertices'), then name the vertices.
+    std::unordered_map<int, int> entry;
+    for (int k = 0; k < static_cast<int>(graph.vertex.size()); ++k) entry[graph.vertex[k]] = k;
+    std::vector<Cone> local;
+    for (const Cone& c : cones) local.push_back({entry.at(c.vertex), c.angle});
+    fem::SurfaceMesh points;
+    points.positions = graph.positions;
+    const auto& ring = graph.ring;
+    fem::UnionFind uf(static_cast<int>(local.size()));
+    std::unordered_map<int, int> index;  // entry → position in `local`
+    for (int k = 0; k < static_cast<int>(local.size()); ++k) index[local[k].vertex] = k;
+    for (int k = 0; k < static_cast<int>(local.size()); ++k)
+        for (int w : ring[local[k].vertex]) {
             auto it = index.find(w);
             if (it != index.end()) uf.unite(k, it->second);
         }
     std::map<int, std::vector<Cone>> groups;  // root → its cones (ordered for determinism)
-    for (int k = 0; k < static_cast<int>(cones.size()); ++k) groups[uf.find(k)].push_back(cones[k]);
+    for (int k = 0; k < static_cast<int>(local.size()); ++k) groups[uf.find(k)].push_back(local[k]);
 
     std::vector<ConeCluster> out;
     for (auto& [root, group] : groups)
-        for (auto& c : cover(group, radius, ring, geometry.mesh())) out.push_back(std::move(c));
+        for (auto& c : cover(group, radius, ring, points)) out.push_back(std::move(c));
+    for (auto& c : out) {
+        for (int& v : c.members) v = graph.vertex[v];
+        c.merged.vertex = graph.vertex[c.merged.vertex];
+    }
     std::sort(out.begin(), out.end(), [](const ConeCluster& a, const ConeCluster& b) { return a.merged.vertex < b.merged.vertex; });
     return out;
+}
+
+std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry, double radius) {
+    return cluster_cones(cones, cone_graph(cones, geometry), radius);
 }
 
 std::vector<Cone> merged_cones(const std::vector<ConeCluster>& clusters) {

@@ -37,6 +37,17 @@ struct ConeCluster {
 constexpr double kDefaultClusterRadius = 0.1;
 
 std::vector<Cone> extract_cones(const fem::Vector& mu_per_vertex, double tolerance);
+
+// All that clustering needs of the mesh: paths run only through cone vertices, so the cone
+// vertices' positions and the edges among them decide every cluster. (A distributed mesh
+// gathers just this from the ranks that own the cones.)
+struct ConeGraph {
+    std::vector<int> vertex;             // the cone vertices, ascending
+    fem::Positions positions;            // their positions, rows parallel to `vertex`
+    std::vector<std::vector<int>> ring;  // for each, the entries of `vertex` it shares an edge with
+};
+ConeGraph cone_graph(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry);
+std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const ConeGraph& graph, double radius = kDefaultClusterRadius);
 std::vector<ConeCluster> cluster_cones(const std::vector<Cone>& cones, const fem::MeshGeometry& geometry,
                                        double radius = kDefaultClusterRadius);
 // The cones after merging: one per merged cluster, every member of the others.

@@ -38,20 +38,26 @@ bool several(const ConeCluster& c) { return c.members.size() > 1; }
 MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu, double raw_energy,
                           std::vector<ConeCluster>& clusters, const MergeOptions& o,
                           const control::StateOperator* state_operator) {
-    const double allowance = o.energy_tolerance * std::max(raw_energy, 0.0) + o.energy_floor;
     const control::StateSolver state = state_operator ? control::StateSolver(problem.control_problem(), *state_operator)
                                                       : control::StateSolver(problem.control_problem());
-    auto energy_of = [&](const std::vector<Cone>& cones, fem::Vector* mu_out = nullptr, fem::Vector* u_out = nullptr) {
-        fem::Vector mu = control_with_cones(problem, cones, raw_mu);
-        fem::Vector u = state.solve(mu);
-        const double e = problem.fields(u, fem::Vector::Zero(mu.size()), mu).energy;
-        if (mu_out) *mu_out = std::move(mu);
-        if (u_out) *u_out = std::move(u);
-        return e;
-    };
+    return decide_merges(
+        [&](const std::vector<Cone>& cones, fem::Vector* mu_out, fem::Vector* u_out) {
+            fem::Vector mu = control_with_cones(problem, cones, raw_mu);
+            fem::Vector u = state.solve(mu);
+            const double e = problem.fields(u, fem::Vector::Zero(mu.size()), mu).energy;
+            if (mu_out) *mu_out = std::move(mu);
+            if (u_out) *u_out = std::move(u);
+            return e;
+        },
+        raw_energy, clusters, o);
+}
+
+MergedState decide_merges(const ConfigurationEnergy& energy_of, double raw_energy, std::vector<ConeCluster>& clusters,
+                          const MergeOptions& o) {
+    const double allowance = o.energy_tolerance * std::max(raw_energy, 0.0) + o.energy_floor;
     // Every cluster apart first: the raw cones, re-solved, as the baseline of the rises.
     for (auto& c : clusters) c.merge = !several(c);
-    const double baseline = energy_of(merged_cones(clusters));
+    const double baseline = energy_of(merged_cones(clusters), nullptr, nullptr);
 
     std::vector<double> rise(clusters.size(), 0.0);
     for (size_t k = 0; k < clusters.size(); ++k) {
@@ -63,7 +69,7 @@ MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu,
             continue;
         }
         c.merge = true;
-        rise[k] = energy_of(merged_cones(clusters)) - baseline;
+        rise[k] = energy_of(merged_cones(clusters), nullptr, nullptr) - baseline;
         c.merge = false;
         if (rise[k] > allowance) c.kept_apart = rise_text(rise[k], raw_energy);
         else rise[k] = std::max(rise[k], 0.0);

@@ -15,6 +15,7 @@
 //     all accepted merges together too (the costliest is undone until it is).
 // So the merged configuration's energy is at most E_raw (1 + energy_tolerance) + energy_floor,
 // and re-optimising its angles (cone_solver.hpp) can only lower it.
+#include <functional>
 #include <vector>
 
 #include "problems/cones/cone_extraction.hpp"
@@ -42,6 +43,13 @@ MergedState decide_merges(const ConeProblem& problem, const fem::Vector& raw_mu,
                           const control::StateOperator* state_operator = nullptr);
 
 // Engine control vector for a cone set, keeping the boundary-data sites of `reference`.
+// The same decisions for any way of evaluating a configuration: energy_of(cones, μ, u) returns
+// the energy of the cones' state and, if asked, the control and state (a distributed solve
+// passes this rank's entries).
+using ConfigurationEnergy = std::function<double(const std::vector<Cone>&, fem::Vector* mu, fem::Vector* u)>;
+MergedState decide_merges(const ConfigurationEnergy& energy_of, double raw_energy, std::vector<ConeCluster>& clusters,
+                          const MergeOptions& options = {});
+
 fem::Vector control_with_cones(const ConeProblem& problem, const std::vector<Cone>& cones, const fem::Vector& reference);
 
 }  // namespace madcones::problems

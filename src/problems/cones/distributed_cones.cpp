@@ -51,8 +51,9 @@ DistributedConeProblem make_distributed_cone_problem(const std::string& requeste
             const int col = static_cast<int>(control_of[vertex_ghosts.local_index(static_cast<int>(it.col()))]);
             if (col >= 0) entries.emplace_back(c, col, it.value());
         }
-    p.A.resize(controls, p.layout.size());
-    p.A.setFromTriplets(entries.begin(), entries.end());
+    auto A = std::make_shared<Eigen::SparseMatrix<double, Eigen::RowMajor>>(controls, p.layout.size());
+    A->setFromTriplets(entries.begin(), entries.end());
+    p.A = std::move(A);
     p.W.resize(controls);
     p.f.resize(controls);
     for (int c = 0; c < controls; ++c) {
