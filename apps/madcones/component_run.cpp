@@ -7,6 +7,7 @@
 #include "control/backend_factory.hpp"
 #include "io/vertex_data.hpp"
 #include "problems/cones/feature_size.hpp"
+#include "problems/cones/rms_log_scale.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 namespace madcones::app {
@@ -68,6 +69,10 @@ ComponentRun::ComponentRun(fem::SurfaceMesh original_mesh, io::VertexNumbering n
     scale = fem::normalize_to_unit_area(unit);
     topology = std::make_unique<fem::Topology>(unit.triangles, unit.num_vertices());
     geometry = std::make_unique<fem::MeshGeometry>(unit, *topology);
+}
+
+double ComponentRun::final_rms_u() const {
+    return distributed_rms_u ? *distributed_rms_u : problems::rms_log_scale(used_problem(), result().final_configuration().fields);
 }
 
 void solve_component(ComponentRun& c, const RunOptions& o, const io::VertexNumbering& whole, const std::string& label) {

@@ -41,6 +41,11 @@ struct ComponentRun {
     std::string flattening_error;
     FlatteningOutcome flattening_outcome() const { return {flattening, flattening_error}; }
 
+    // A distributed run (distributed_run.hpp) has no serial problem on any rank: it computes
+    // the final configuration's RMS log scale factor over the ranks and sets it here.
+    std::optional<double> distributed_rms_u;
+    double final_rms_u() const;
+
     const problems::ConeResult& result() const { return budget_mode ? budget.result : direct; }
     const problems::ConeProblem& used_problem() const { return budget_mode ? *budget.problem : *problem; }
     const problems::BudgetResult* budget_result() const { return budget_mode ? &budget : nullptr; }

@@ -44,7 +44,8 @@ problems::Provenance provenance_of(const RunOptions& o) {
 }
 
 problems::ResultsFileContent content_of(const RunOptions& o, const ComponentRun& run, double total_seconds) {
-    return {run.original, run.unit, run.scale, *run.topology, run.used_problem(), run.result(),
+    return {run.original, run.unit, run.scale, *run.topology,
+            run.geometry->angle_defect() + run.geometry->geodesic_curvature(), run.result(),
             run_parameters(o, run.result()), provenance_of(o), total_seconds, run.budget_result(),
             file_vertices(run.numbering, run.unit.num_vertices()), run.flattening ? &*run.flattening : nullptr};
 }

@@ -7,6 +7,7 @@
 #include <numbers>
 
 #include "apps/madcones/component_run.hpp"
+#include "apps/madcones/distributed_run.hpp"
 #include "apps/common/cli_util.hpp"
 #include "apps/common/flattening_report.hpp"
 #include "apps/common/json_writer.hpp"
@@ -180,7 +181,6 @@ std::string json_cones(const ComponentRun& run, int component) {
 // of "components" otherwise).
 JsonObject json_solve(const ComponentRun& run) {
     const auto& r = run.result();
-    const auto& problem = run.used_problem();
     const auto& c = r.solve.certificate;
     const auto& fin = r.final_configuration();
     const auto clusters = problems::count_clusters(r.clusters);
@@ -216,7 +216,7 @@ JsonObject json_solve(const ComponentRun& run) {
         .add("angle_sum_final_over_pi", fin.signed_angle / pi)
         .add("abs_angle_sum_final_over_pi", fin.absolute_angle / pi)
         .add("reoptimized", r.reoptimized.has_value())
-        .add("rms_u_final", problems::rms_log_scale(problem, fin.fields))
+        .add("rms_u_final", run.final_rms_u())
         .add("solve_seconds", r.solve.seconds);
     for (const auto& [name, v] : r.solve.backend_counters) j.add("backend_" + name, v);
     add_flattening_keys(j, run.flattening_outcome());
@@ -285,7 +285,7 @@ std::string json_components(const RunOptions& o, const std::vector<std::unique_p
         cones_final += static_cast<int>(fin.cones.size());
         solves += r.solve.linear_solves;
         converged &= r.solve.converged;
-        const double rms = problems::rms_log_scale(run.used_problem(), fin.fields);
+        const double rms = run.final_rms_u();
         rms2 += rms * rms;
         if (const auto* b = run.budget_result()) {
             budget = true;
@@ -407,46 +407,10 @@ Selection select_components(const RunOptions& o, const fem::SurfaceMesh& mesh, c
     return sel;
 }
 
-}  // namespace
-
-int run(const RunOptions& o) {
-    const auto t0 = std::chrono::steady_clock::now();
-    if (!o.output_prefix.empty()) {
-        try {
-            io::OutputSet::check_prefix(o.output_prefix);
-        } catch (const std::invalid_argument& e) {
-            throw UsageError(e.what());
-        }
-    }
-
-    io::MeshReadReport report;
-    io::MeshReadOptions read_options;
-    read_options.several_components = true;  // each is solved on its own (doc/components.md)
-    const fem::SurfaceMesh mesh = io::read_mesh(o.input, &report, read_options);
-    for (const auto& w : report.warnings) std::cerr << "madcones: warning: " << w << "\n";
-    if (o.multires && o.solver == "pdap")
-        std::cerr << "madcones: warning: --multires only adds time with --solver pdap (the same optimum, reached without a "
-                     "continuation to warm-start; doc/multires.md)\n";
-    const io::VertexNumbering numbering(report, o.one_based ? 1 : 0);
-    Selection sel = select_components(o, mesh, numbering);
-
-    std::vector<std::unique_ptr<ComponentRun>> runs;
-    const size_t count = sel.parts.size();
-    for (size_t k = 0; k < count; ++k) {
-        auto& part = sel.parts[k];
-        const std::string label = count == 1 ? "" : "component " + std::to_string(k) + " of " + std::to_string(count) + ", " +
-                                                        plural(part.mesh.num_triangles(), "triangle");
-        io::VertexNumbering part_numbering = count == 1 ? *sel.numbering : sel.numbering->restricted(part.vertex);
-        runs.push_back(std::make_unique<ComponentRun>(std::move(part.mesh), std::move(part_numbering), std::move(part.vertex),
-                                                      std::move(part.triangle)));
-        solve_component(*runs.back(), o, numbering, label);
-        warn_unusable_cones(*runs.back());
-        if (o.flatten) {
-            flatten_component(*runs.back());
-            warn_invalid_flattening(runs.back()->flattening_outcome(), "madcones", label.empty() ? o.input : o.input + " (" + label + ")");
-        }
-    }
-
+// The results files, the summary, the JSON document and the exit status of solved runs.
+int finish(const RunOptions& o, const Selection& sel, const io::VertexNumbering& numbering,
+           const std::vector<std::unique_ptr<ComponentRun>>& runs, std::chrono::steady_clock::time_point t0) {
+    const size_t count = runs.size();
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty() && o.writes_files) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -490,6 +454,73 @@ int run(const RunOptions& o) {
     }
     if (!converged) return 3;
     return met ? 0 : 4;
+}
+
+}  // namespace
+
+int run(const RunOptions& o) {
+    const auto t0 = std::chrono::steady_clock::now();
+    if (!o.output_prefix.empty()) {
+        try {
+            io::OutputSet::check_prefix(o.output_prefix);
+        } catch (const std::invalid_argument& e) {
+            throw UsageError(e.what());
+        }
+    }
+    if (distributed_requested(o)) {
+        std::string why = distributed_unsupported(o);
+        if (why.empty()) {
+            DistributedRun d = solve_distributed(o);
+            if (d.taken && !d.run) return d.converged ? 0 : 3;  // ranks other than 0: rank 0 reports
+            if (d.taken) {
+                warn_unusable_cones(*d.run);
+                Selection sel;
+                sel.mesh = std::move(d.mesh);
+                sel.numbering = std::move(d.numbering);
+                sel.components_in_file = 1;
+                std::vector<std::unique_ptr<ComponentRun>> runs;
+                runs.push_back(std::move(d.run));
+                RunOptions without_layout = o;
+                if (o.flatten && !o.quiet)
+                    std::fprintf(stderr, "madcones: note: the flattening is not distributed: madcones-flatten %s %s.cones.txt makes "
+                                         "it serially\n", o.input.c_str(), o.output_prefix.empty() ? "PREFIX" : o.output_prefix.c_str());
+                without_layout.flatten = false;
+                return finish(without_layout, sel, *sel.numbering, runs, t0);
+            }
+            why = d.why;
+        }
+        if (!o.quiet) std::fprintf(stderr, "madcones: note: not distributed (%s): every rank solves the whole problem\n", why.c_str());
+    }
+
+    io::MeshReadReport report;
+    io::MeshReadOptions read_options;
+    read_options.several_components = true;  // each is solved on its own (doc/components.md)
+    const fem::SurfaceMesh mesh = io::read_mesh(o.input, &report, read_options);
+    for (const auto& w : report.warnings) std::cerr << "madcones: warning: " << w << "\n";
+    if (o.multires && o.solver == "pdap")
+        std::cerr << "madcones: warning: --multires only adds time with --solver pdap (the same optimum, reached without a "
+                     "continuation to warm-start; doc/multires.md)\n";
+    const io::VertexNumbering numbering(report, o.one_based ? 1 : 0);
+    Selection sel = select_components(o, mesh, numbering);
+
+    std::vector<std::unique_ptr<ComponentRun>> runs;
+    const size_t count = sel.parts.size();
+    for (size_t k = 0; k < count; ++k) {
+        auto& part = sel.parts[k];
+        const std::string label = count == 1 ? "" : "component " + std::to_string(k) + " of " + std::to_string(count) + ", " +
+                                                        plural(part.mesh.num_triangles(), "triangle");
+        io::VertexNumbering part_numbering = count == 1 ? *sel.numbering : sel.numbering->restricted(part.vertex);
+        runs.push_back(std::make_unique<ComponentRun>(std::move(part.mesh), std::move(part_numbering), std::move(part.vertex),
+                                                      std::move(part.triangle)));
+        solve_component(*runs.back(), o, numbering, label);
+        warn_unusable_cones(*runs.back());
+        if (o.flatten) {
+            flatten_component(*runs.back());
+            warn_invalid_flattening(runs.back()->flattening_outcome(), "madcones", label.empty() ? o.input : o.input + " (" + label + ")");
+        }
+    }
+
+    return finish(o, sel, numbering, runs, t0);
 }
 
 }  // namespace madcones::app

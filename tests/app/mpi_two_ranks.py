@@ -1,9 +1,11 @@
 #!/usr/bin/python3
-"""madcones under `mpirun -n 2` (doc/distributed.md): the active-point solver with the state
-operator factorised by MUMPS over two ranks gives the serial solve's objective (to 1e-9
-relative) and cones, one JSON document and one copy of every message, a results file whose
-datasets equal the serial run's; madcones-flatten reports and writes once; bad input and bad
-options exit non-zero with one error line and no files, never a hang.
+"""madcones under `mpirun -n 2` (doc/distributed.md): the distributed active-point solver (mesh
+partitioned, each rank its rows and entries, MUMPS over the two ranks) gives the serial
+solve's objective (to 1e-9 relative) and cones on cow, mushroom, lion-head and elephant, one
+JSON document and one copy of every message, a results file whose datasets equal the serial
+run's to 1e-9; what the distributed path does not cover (a variant, several components) says
+so once and runs replicated, with the serial optimum; madcones-flatten reports and writes
+once; bad input and bad options exit non-zero with one error line and no files, never a hang.
 
 Usage: mpi_two_ranks.py MPIEXEC MADCONES CGAL_MESH_DIR"""
 import json
@@ -33,17 +35,19 @@ def run(args, ranks=None, timeout=240):
 
 
 with tempfile.TemporaryDirectory() as tmp:
-    for name in ["cow.off", "mushroom.off"]:
+    for name in ["cow.off", "mushroom.off", "lion-head.off", "elephant.off"]:
         mesh = os.path.join(meshes, name)
         stem = name.split(".")[0]
-        rc_s, out_s, err_s = run([mesh, "--solver", "pdap", "--json", "-q", "--output", f"{tmp}/s-{stem}"])
+        # (--no-flatten: the distributed run does not flatten; madcones-flatten does, below)
+        rc_s, out_s, err_s = run([mesh, "--solver", "pdap", "--json", "-q", "--no-flatten", "--output", f"{tmp}/s-{stem}"])
         rc_p, out_p, err_p = run([mesh, "--solver", "pdap", "--backend", "petsc", "--json", "-q", "--output",
                                   f"{tmp}/p-{stem}"], ranks=2)
         check(rc_s == 0 and rc_p == 0, f"{name}: exit statuses {rc_s} (serial), {rc_p} (2 ranks): {err_p[-400:]}")
         if rc_s or rc_p:
             continue
         s, p = json.loads(out_s), json.loads(out_p)  # one JSON document on stdout, rank 1 silent
-        check("MUMPS" in p["backend"], f"{name}: the 2-rank run's backend is {p['backend']!r}, not MUMPS's")
+        check(p["backend"].startswith("distributed active-point (MUMPS"),
+              f"{name}: the 2-rank run's backend is {p['backend']!r}, not the distributed solver on MUMPS")
         rel = abs(s["objective"] - p["objective"]) / abs(s["objective"])
         check(rel <= 1e-9, f"{name}: objective {p['objective']} on 2 ranks, {s['objective']} serially (relative {rel:.1e})")
         sc, pc = s["final_cones"], p["final_cones"]
@@ -52,14 +56,46 @@ with tempfile.TemporaryDirectory() as tmp:
         # Every warning once (cow.off warns about a duplicated vertex it keeps).
         lines = [l for l in err_p.splitlines() if l.startswith("madcones")]
         check(len(lines) == len(set(lines)), f"{name}: repeated messages from several ranks: {lines}")
+        # Every dataset of the results file but the iteration history (whose residuals and
+        # times are the solvers' own) equals the serial one's, relative to its largest entry.
         with h5py.File(f"{tmp}/s-{stem}.h5") as fs, h5py.File(f"{tmp}/p-{stem}.h5") as fp:
-            for ds in ["fields/final_log_scale_factor", "fields/final_mu", "cones/final", "mesh/positions"]:
+            names = []
+            fs.visititems(lambda n, o: names.append(n) if isinstance(o, h5py.Dataset) and n != "history" else None)
+            check(len(names) > 20, f"{name}: only {len(names)} datasets in the serial results file")
+            for ds in names:
+                if ds not in fp:
+                    check(False, f"{name}: /{ds} missing from the 2-rank results file")
+                    continue
                 a, b = np.asarray(fs[ds][()]), np.asarray(fp[ds][()])
-                if a.dtype.names:  # compound (cones): compare field by field
-                    same = a.shape == b.shape and all(np.allclose(a[f], b[f], rtol=0, atol=1e-9) for f in a.dtype.names)
-                else:
-                    same = a.shape == b.shape and np.allclose(a, b, rtol=0, atol=1e-9 * max(1.0, np.abs(a).max()))
+                fields = a.dtype.names or [None]
+                same = a.shape == b.shape
+                for f in fields:
+                    x, y = (a[f], b[f]) if f else (a, b)
+                    if not same or x.dtype.kind in "OSU":
+                        same = same and np.array_equal(x, y)
+                        continue
+                    x, y = np.asarray(x, float), np.asarray(y, float)
+                    same = same and (x.size == 0 or np.abs(x - y).max() <= 1e-9 * max(1.0, np.abs(x).max()))
                 check(same, f"{name}: /{ds} differs between the serial and the 2-rank results file")
+
+    # Outside the distributed path's scope: one note, the replicated run, the serial optimum.
+    two = os.path.join(tmp, "two-tetrahedra.off")
+    with open(two, "w") as f:
+        f.write("OFF\n8 8 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 0\n4 0 0\n3 1 0\n3 0 1\n")
+        for base in (0, 4):
+            for t in ((0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)):
+                f.write("3 %d %d %d\n" % tuple(base + v for v in t))
+    for what, args, why in [("--variant neumann", [os.path.join(meshes, "mushroom.off"), "--variant", "neumann"], "not neumann"),
+                            ("two components", [two], "several connected components")]:
+        rc_s, out_s, _ = run(args + ["--solver", "pdap", "--json", "--no-flatten"])
+        rc_p, out_p, err_p = run(args + ["--solver", "pdap", "--backend", "petsc", "--json", "--no-flatten"], ranks=2)
+        check(rc_s == 0 and rc_p == 0, f"{what}: exit statuses {rc_s} (serial), {rc_p} (2 ranks): {err_p[-300:]}")
+        if rc_s or rc_p:
+            continue
+        notes = [l for l in err_p.splitlines() if l.startswith("madcones: note: not distributed")]
+        check(len(notes) == 1 and why in notes[0], f"{what}: want one 'not distributed ({why})' note, got {notes}")
+        s, p = json.loads(out_s), json.loads(out_p)
+        check(abs(s["objective"] - p["objective"]) <= 1e-9 * abs(s["objective"]), f"{what}: objectives {s['objective']}, {p['objective']}")
 
     # madcones-flatten (single-process) under mpirun: one JSON document, its file written once.
     flatten = os.path.join(os.path.dirname(madcones), "madcones-flatten")

@@ -35,7 +35,7 @@ constexpr NamedField kFields[] = {
 std::vector<ResultField> result_fields(const ResultsFileContent& c) {
     const ConeFields& opt = c.result.raw.fields;
     const ConeFields& fin = c.result.final_configuration().fields;
-    const fem::Vector curvature = c.problem.geometry().angle_defect() + c.problem.geometry().geodesic_curvature();
+    const fem::Vector& curvature = c.curvature;
     const fem::Vector* values[] = {&opt.log_scale, &opt.u, &opt.mu, &opt.phi, &opt.boundary_curvature,
                                    &curvature, &fin.log_scale, &fin.mu};
     static_assert(std::size(values) == std::size(kFields));

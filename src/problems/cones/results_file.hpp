@@ -33,7 +33,9 @@ struct ResultsFileContent {
     const fem::SurfaceMesh& unit_mesh;      // the mesh the problem was posed on
     double length_scale;
     const fem::Topology& topology;
-    const ConeProblem& problem;
+    // Ω + k: the unit-area mesh's angle defect plus its boundary's geodesic curvature
+    // (MeshGeometry; the field "curvature").
+    fem::Vector curvature;
     const ConeResult& result;
     std::vector<Parameter> parameters;  // every option of the run, as /parameters attributes
     Provenance provenance;

@@ -1,0 +1,249 @@
+#include "apps/madcones/distributed_run.hpp"
+
+#include <petscsys.h>
+
+#include <chrono>
+#include <cstdio>
+#include <exception>
+#include <numeric>
+#include <optional>
+#include <stdexcept>
+
+#include "apps/madcones/progress.hpp"
+#include "control/distributed_layout.hpp"
+#include "control/graph_partition.hpp"
+#include "control/petsc_session.hpp"
+#include "fem/mesh_distribution.hpp"
+#include "io/read_mesh.hpp"
+#include "problems/cones/distributed_cone_solver.hpp"
+
+namespace madcones::app {
+
+namespace {
+
+// Rank 0's failure, on the other ranks: they stop too, and only rank 0's message is seen.
+struct FailedOnRankZero : std::runtime_error {
+    FailedOnRankZero() : std::runtime_error("stopped: rank 0 failed (its message says why)") {}
+};
+
+int world_rank() { return control::PetscSession::rank(); }
+
+// Every rank's entries of a vertex field (local vertices < owned), on rank 0 in the whole
+// mesh's numbering; empty elsewhere. `input_of_all` is rank 0's gathered d.input of owned vertices.
+class VertexGather {
+public:
+    explicit VertexGather(const fem::DistributedMesh& d) : d_(d), counts_(d.ranks()), displs_(d.ranks()) {
+        for (int r = 0; r < d.ranks(); ++r) counts_[r] = d.offsets[r + 1] - d.offsets[r], displs_[r] = d.offsets[r];
+        if (d.rank == 0) input_.resize(d.global_vertices());
+        MPI_Gatherv(d.input.data(), d.owned, MPI_INT, input_.data(), counts_.data(), displs_.data(), MPI_INT, 0, PETSC_COMM_WORLD);
+    }
+    fem::Vector operator()(const fem::Vector& owned) const {
+        std::vector<double> packed(d_.rank == 0 ? d_.global_vertices() : 0);
+        MPI_Gatherv(owned.data(), d_.owned, MPI_DOUBLE, packed.data(), counts_.data(), displs_.data(), MPI_DOUBLE, 0, PETSC_COMM_WORLD);
+        fem::Vector out;
+        if (d_.rank != 0) return out;
+        out.resize(d_.global_vertices());
+        for (size_t k = 0; k < packed.size(); ++k) out[input_[k]] = packed[k];
+        return out;
+    }
+
+private:
+    const fem::DistributedMesh& d_;
+    std::vector<int> counts_, displs_, input_;
+};
+
+// A per-vertex field of cones (0 elsewhere), in the whole mesh's numbering.
+fem::Vector cone_field(const std::vector<problems::Cone>& cones, int n) {
+    fem::Vector mu = fem::Vector::Zero(n);
+    for (const auto& c : cones) mu[c.vertex] = c.angle;
+    return mu;
+}
+
+problems::ConeConfiguration configuration(std::vector<problems::Cone> cones, double energy) {
+    problems::ConeConfiguration c;
+    c.energy = energy;
+    c.fields.energy = energy;
+    c.absolute_angle = problems::absolute_angle(cones);
+    c.signed_angle = problems::signed_angle(cones);
+    c.cones = std::move(cones);
+    return c;
+}
+
+}  // namespace
+
+bool distributed_requested(const RunOptions& o) {
+    return o.solver == "pdap" && o.backend == "petsc" && control::PetscSession::is_initialized() && control::PetscSession::size() > 1;
+}
+
+std::string distributed_unsupported(const RunOptions& o) {
+    if (o.max_rms_u || o.max_cones) return "the cone budgets are not distributed";
+    if (o.multires) return "--multires is not distributed";
+    if (o.variant != "auto" && o.variant != "closed" && o.variant != "dirichlet")
+        return "the distributed solver has the closed and dirichlet variants, not " + o.variant;
+    if (o.feature_size_weights || !o.cone_weight_file.empty() || !o.distortion_weight_file.empty())
+        return "per-vertex weights are not distributed";
+    if (!o.no_cone_file.empty() || !o.no_distortion_file.empty()) return "vertex masks are not distributed";
+    if (!o.free_cones.empty() || !o.free_cones_file.empty()) return "free cones are not distributed";
+    return {};
+}
+
+DistributedRun solve_distributed(const RunOptions& o) {
+    const int rank = world_rank();
+    DistributedRun out;
+
+    // 1. Rank 0 reads and checks the mesh; every rank learns how that went before any
+    // collective call that depends on it (no rank is left waiting).
+    io::MeshReadReport report;
+    std::optional<fem::SurfaceMesh> mesh;
+    std::exception_ptr failure;
+    int status = 0;  // 0 read, 1 failed, 2 not one surface
+    if (rank == 0) {
+        try {
+            io::MeshReadOptions read_options;
+            read_options.several_components = true;
+            mesh = io::read_mesh(o.input, &report, read_options);
+            for (const auto& w : report.warnings) std::fprintf(stderr, "madcones: warning: %s\n", w.c_str());
+            if (fem::Topology(mesh->triangles, mesh->num_vertices()).num_components() > 1) status = 2;
+        } catch (...) {
+            failure = std::current_exception();
+            status = 1;
+        }
+    }
+    MPI_Bcast(&status, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+    if (status == 1) {
+        if (rank == 0) std::rethrow_exception(failure);
+        throw FailedOnRankZero();
+    }
+    if (status == 2) {
+        out.why = "the mesh has several connected components";
+        return out;
+    }
+    out.taken = true;
+
+    // 2. The unit-area mesh, partitioned; rank 0 keeps the mesh as read for the results.
+    fem::DistributedMesh d;
+    std::string partitioner;
+    {
+        std::optional<fem::SurfaceMesh> unit;
+        if (rank == 0) {
+            unit = *mesh;
+            fem::normalize_to_unit_area(*unit);
+        }
+        d = fem::distribute_mesh(
+            unit ? &*unit : nullptr,
+            [&](int first, int rows, std::span<const int> start, std::span<const int> adjacent) {
+                auto p = control::partition_graph(first, rows, start, adjacent);
+                partitioner = p.partitioner;
+                return p.target;
+            },
+            PETSC_COMM_WORLD);
+    }
+
+    problems::DistributedConeResult result;
+    fem::Vector raw_u, raw_phi, raw_boundary_curvature, final_u;
+    double rms_u = 0;
+    {
+        const fem::Topology top(d.local.triangles, d.local.num_vertices());
+        const fem::MeshGeometry geo(d.local, top);
+        problems::ConeSettings settings;
+        settings.lambda = o.lambda;
+        if (o.angle_lower) settings.angle_lower = *o.angle_lower;
+        if (o.angle_upper) settings.angle_upper = *o.angle_upper;
+        settings.allow_cones = o.allow_cones;
+        problems::DistributedConeProblem problem;
+        try {
+            problem = problems::make_distributed_cone_problem(o.variant, d, geo, settings);
+        } catch (const std::invalid_argument& e) {
+            throw std::invalid_argument(o.input + ": " + e.what());  // the same on every rank
+        }
+        if (!o.quiet && rank == 0)
+            std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, λ = %g, solver pdap distributed over %d ranks (%s partition)\n",
+                         o.input.c_str(), d.global_vertices(), problem.variant.c_str(), o.lambda, d.ranks(), partitioner.c_str());
+        problems::ConeSolveOptions opt;
+        opt.cone_tolerance = o.cone_tolerance;
+        opt.merge.radius = o.merge_radius;
+        opt.merge.energy_tolerance = o.merge_energy_tolerance;
+        opt.reoptimize = o.reoptimize;
+        if (!o.quiet) opt.solver.monitor = print_progress;
+        result = problems::solve_cones_distributed(problem, d, opt);
+
+        // 3. The fields the results files hold, on every rank's vertices: u, φ (0 on a
+        // Dirichlet boundary) and the flattened boundary's curvature k − (L u) there.
+        const int owned = d.owned;
+        auto on_vertices = [&](const fem::Vector& per_control) {
+            fem::Vector v = fem::Vector::Zero(owned);
+            for (size_t c = 0; c < problem.vertex_of_control.size(); ++c) v[problem.vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
+            return v;
+        };
+        const fem::Vector u = on_vertices(result.solve.u);
+        fem::Vector boundary_curvature = fem::Vector::Zero(owned);
+        if (problem.variant == "dirichlet") {
+            const control::DistributedLayout vertices{d.offsets, d.rank};
+            const auto L = fem::owned_rows(geo.cotan_laplacian(), d);
+            const fem::Vector Lu = control::GhostValues(vertices, L).apply(u);
+            for (int k = 0; k < owned; ++k)
+                if (top.is_boundary_vertex(k)) boundary_curvature[k] = geo.geodesic_curvature()[k] - Lu[k];
+        }
+        const VertexGather gather(d);
+        raw_u = gather(u);
+        raw_phi = gather(on_vertices(result.solve.phi));
+        raw_boundary_curvature = gather(boundary_curvature);
+        const fem::Vector u_final = on_vertices(result.final_u);
+        final_u = gather(u_final);
+        // RMS log scale factor of the final configuration (rms_log_scale.hpp), over the ranks.
+        const fem::Vector m = geo.lumped_mass().head(owned);
+        const control::DistributedLayout vertices{d.offsets, d.rank};
+        const double area = vertices.sum(m.sum());
+        const double mean = problem.variant == "closed" ? vertices.sum(m.dot(u_final)) / area : 0.0;
+        const fem::Vector centred = u_final.array() - mean;
+        rms_u = std::sqrt(vertices.sum(m.dot(centred.cwiseProduct(centred))) / area);
+    }  // the factorisation, the local mesh's geometry and the problem are freed here
+    out.converged = result.solve.converged;
+    if (rank != 0) return out;
+
+    // 4. Rank 0: the component as solve_component leaves it, from the gathered fields.
+    const int n = mesh->num_vertices(), m = mesh->num_triangles();
+    out.numbering = std::make_unique<io::VertexNumbering>(report, o.one_based ? 1 : 0);
+    std::vector<int> vertex(n), triangle(m);
+    std::iota(vertex.begin(), vertex.end(), 0);
+    std::iota(triangle.begin(), triangle.end(), 0);
+    out.mesh = *mesh;
+    out.run = std::make_unique<ComponentRun>(std::move(*mesh), *out.numbering, std::move(vertex), std::move(triangle));
+    mesh.reset();
+    problems::ConeResult& r = out.run->direct;
+    r.variant = result.variant;
+    r.lambda = o.lambda;
+    control::SolveResult& s = r.solve;
+    s.solver = "pdap";
+    s.converged = result.solve.converged;
+    s.stopped_early = result.solve.stopped_early;
+    s.note = result.solve.note;
+    s.certificate = result.solve.certificate;
+    s.history = result.solve.history;
+    s.outer_iterations = static_cast<int>(result.solve.history.size());
+    s.factorizations = 1;
+    s.rhs_solves = s.linear_solves = result.solve.rhs_solves;
+    s.seconds = result.solve.seconds;
+    s.backend = result.solve.backend;
+    s.backend_counters = {{"factorizations", 1}, {"rhs_solves", result.solve.rhs_solves}, {"ranks", d.ranks()}};
+    r.raw = configuration(result.raw, result.raw_energy);
+    r.raw.fields.u = raw_u;
+    r.raw.fields.log_scale = -raw_u;
+    r.raw.fields.phi = raw_phi;
+    r.raw.fields.mu = cone_field(result.raw, n);
+    r.raw.fields.boundary_curvature = raw_boundary_curvature;
+    r.clusters = result.clusters;
+    r.merged = configuration(result.merged, result.merged_energy);
+    r.merged.fields.mu = cone_field(result.merged, n);
+    r.reoptimization_note = result.reoptimization_note;
+    r.reoptimization_linear_solves = result.reoptimization_rhs_solves;
+    problems::ConeConfiguration& fin = result.reoptimized ? r.reoptimized.emplace(configuration(result.final_cones, result.final_energy))
+                                                          : r.merged;
+    fin.fields.u = final_u;
+    fin.fields.log_scale = -final_u;
+    fin.fields.mu = cone_field(fin.cones, n);
+    out.run->distributed_rms_u = rms_u;
+    return out;
+}
+
+}  // namespace madcones::app
