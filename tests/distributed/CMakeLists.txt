@@ -6,11 +6,11 @@ target_link_libraries(test_distributed PRIVATE problems fem io control petsc_tes
 target_compile_definitions(test_distributed PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 
 add_test(NAME distributed_serial COMMAND test_distributed)
-set_tests_properties(distributed_serial PROPERTIES LABELS "fem;petsc" TIMEOUT 300)
+set_tests_properties(distributed_serial PROPERTIES LABELS "distributed;petsc" TIMEOUT 300)
 add_test(NAME distributed_mpi2
   COMMAND ${MPIEXEC_EXECUTABLE} ${MPIEXEC_NUMPROC_FLAG} 2 --oversubscribe $<TARGET_FILE:test_distributed> --use-colour no)
 set_tests_properties(distributed_mpi2 PROPERTIES
-  LABELS "fem;petsc"
+  LABELS "distributed;petsc"
   ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1"
   TIMEOUT 300
   PROCESSORS 2)
