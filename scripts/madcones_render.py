@@ -144,12 +144,27 @@ def render_convergence(f, path, dpi=110):
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(8, 5.5), dpi=dpi, sharex=True)
     a1.semilogy(it, np.maximum(res, 1e-18), "k.-", lw=1, ms=4)
     a1.set_ylabel("residual ‖F‖∞")
-    a2.plot(it, h["num_positive"], "r.-", lw=1, ms=4, label="|A⁺|")
-    a2.plot(it, h["num_negative"], "b.-", lw=1, ms=4, label="|A⁻|")
-    a2.set_yscale("symlog", linthresh=10)
-    a2.set_ylabel("active-set size")
-    a2.set_xlabel("Newton iteration (all stages)")
+    # The active-point solver (stage 3 in every record) has support updates, not Newton steps
+    # under a γ continuation: its own labels and no γ bands.
+    pdap = len(h) > 0 and bool(np.all(h["stage"] == 3))
+    a2.plot(it, h["num_positive"], "r.-", lw=1, ms=4, label="atoms μ > 0" if pdap else "|A⁺|")
+    a2.plot(it, h["num_negative"], "b.-", lw=1, ms=4, label="atoms μ < 0" if pdap else "|A⁻|")
+    # A log-like axis only where the counts span decades; small counts read best as integers.
+    if max(h["num_positive"].max(initial=0), h["num_negative"].max(initial=0)) > 20:
+        a2.set_yscale("symlog", linthresh=10)
+    else:
+        a2.yaxis.set_major_locator(plt.MaxNLocator(integer=True))
+        a2.set_ylim(bottom=-0.5)
+    a2.set_ylabel("support size" if pdap else "active-set size")
+    a2.set_xlabel("active-point iteration" if pdap else "Newton iteration (all stages)")
     a2.legend(loc="upper right", fontsize=8)
+    a2.xaxis.set_major_locator(plt.MaxNLocator(integer=True))
+    if pdap:
+        fig.suptitle("Active-point solver: residual and support per iteration (one factorisation of A)", fontsize=10)
+        fig.tight_layout()
+        fig.savefig(path, bbox_inches="tight")
+        plt.close(fig)
+        return
     # One shaded band per γ; Stage II last. Several components (doc/components.md): their
     # solves one after another, each with its own bands, a line between them.
     several = "component" in h.dtype.names and len(set(h["component"])) > 1
