@@ -9,7 +9,9 @@
 #include <optional>
 #include <stdexcept>
 
+#include "apps/common/interrupts.hpp"
 #include "apps/madcones/progress.hpp"
+#include "control/petsc_state_factor.hpp"
 #include "control/distributed_layout.hpp"
 #include "control/graph_partition.hpp"
 #include "control/petsc_session.hpp"
@@ -87,7 +89,38 @@ std::string distributed_unsupported(const RunOptions& o) {
     return {};
 }
 
+namespace {
+DistributedRun solve_on_ranks(const RunOptions& o);
+}
+
 DistributedRun solve_distributed(const RunOptions& o) {
+    // An exception every rank meets alike (bad options or mesh, an infeasible problem, a
+    // factorisation or support problem that fails) stops them together, each as a serial run
+    // would. Any other may be one rank's alone, while the others wait in a collective call for
+    // it: then the only way out is to abort them all.
+    try {
+        return solve_on_ranks(o);
+    } catch (const std::invalid_argument&) {
+        throw;
+    } catch (const control::CollectiveFailure&) {
+        throw;
+    } catch (const control::PetscStateFactorFailure&) {
+        throw;
+    } catch (const FailedOnRankZero&) {
+        throw;
+    } catch (const Interrupted&) {
+        throw;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "madcones: error: %s (on rank %d of the distributed run: stopping every rank)\n", e.what(), world_rank());
+        std::fflush(stderr);
+        MPI_Abort(PETSC_COMM_WORLD, 1);
+        throw;
+    }
+}
+
+namespace {
+
+DistributedRun solve_on_ranks(const RunOptions& o) {
     const int rank = world_rank();
     DistributedRun out;
 
@@ -245,5 +278,7 @@ DistributedRun solve_distributed(const RunOptions& o) {
     out.run->distributed_rms_u = rms_u;
     return out;
 }
+
+}  // namespace
 
 }  // namespace madcones::app

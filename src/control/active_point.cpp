@@ -7,6 +7,7 @@
 #include <numeric>
 #include <stdexcept>
 
+#include "control/active_point_rules.hpp"
 #include "control/active_point_session.hpp"
 #include "control/atom_responses.hpp"
 #include "control/certificate.hpp"
@@ -20,11 +21,6 @@ namespace {
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
-
-double prox_l1_box(double c, double lo, double hi, double v) {
-    const double s = v > c ? v - c : v < -c ? v + c : 0.0;
-    return std::clamp(s, lo, hi);
-}
 
 }  // namespace
 
@@ -63,8 +59,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
     // The support problem's linear term; corrected by defect correction (below) where the
     // cached Gram rows and the fresh adjoint disagree by round-off.
     Vector b_all = responses.data_gradient();
-    int refinements = 0;
-    double residual_before_round = 0;  // the prox residual when the last defect-correction round began
+    DefectCorrection correction;
 
     // The support: warm start, or free sites plus enough atoms to carry the kernel balance.
     std::vector<int> support;
@@ -196,7 +191,7 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
         result.phi = phi;
         result.mu = mu;
         result.certificate = cert;
-        const bool done = std::abs(cert.relative_gap()) <= options.gap_tolerance && worst <= options.tolerance * scale;
+        const bool done = active_point_done(cert, worst, scale, options);
         // 3. Insert the local maxima of the violation (over A's graph) off the support.
         int inserted = 0;
         if (!done && outer < options.max_iterations) {
@@ -233,18 +228,9 @@ SolveResult solve_active_point(const ControlProblem& p, const ActivePointOptions
             break;
         }
         if ((inserted == 0 || stagnant) && outer > 0) {
-            // Nothing to insert (or only atoms that do not stay), yet not certified: the support problem was solved with Gram
-            // rows whose round-off (thousands of atoms) exceeds the tolerance. Defect correction:
-            // move b by the difference between the fresh φ and the model's on the support and
-            // solve again (a few rounds at most), then report what the certificate says.
-            // A round that did not halve the residual will not be followed by one that does: the
-            // floor is the state solves' own round-off (a 400k-vertex bull stalls at 3e-11).
-            const bool stalled = refinements > 0 && worst > 0.5 * residual_before_round;
-            residual_before_round = worst;
-            if (refinements++ >= 3 || stalled) {
-                // As close as round-off on this mesh allows: converged if the certificate still
-                // meets the acceptance bar (ill-conditioned meshes: mpi_triang.off, triceratops.off).
-                result.converged = std::abs(cert.relative_gap()) <= options.accept_gap && worst <= options.accept_gap * scale;
+            // Defect correction (active_point_rules.hpp), or the end.
+            if (!correction.another_round(worst)) {
+                result.converged = DefectCorrection::accepted(cert, worst, scale, options);
                 break;
             }
             const Vector model = b_all - (balance ? Vector(nu * op.kernel()) : Vector::Zero(n));

@@ -9,6 +9,7 @@
 #include <memory>
 #include <stdexcept>
 
+#include "control/active_point_rules.hpp"
 #include "control/distributed_responses.hpp"
 #include "control/regularizer.hpp"
 #include "control/support_problem.hpp"
@@ -20,11 +21,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-double prox_l1_box(double c, double lo, double hi, double v) {
-    const double s = v > c ? v - c : v < -c ? v + c : 0.0;
-    return std::clamp(s, lo, hi);
-}
-
 void check_scope(const DistributedControlProblem& p) {
     const int owned = p.layout.owned();
     std::string why;
@@ -33,9 +29,30 @@ void check_scope(const DistributedControlProblem& p) {
              p.upper.size() != owned || (p.kernel && p.kernel->size() != owned))
         why = "a vector does not have this rank's entries";
     else if (owned && !(p.W.array() > 0).all()) why = "the distributed solver needs W > 0 (no distortion mask)";
+    else
+        for (int i = 0; i < owned && why.empty(); ++i)  // what WeightedL1WithBounds would refuse, on one rank alone
+            if (!(p.cost[i] >= 0.0) || std::isinf(p.cost[i]) || !(p.lower[i] <= p.upper[i]) ||
+                p.lower[i] == std::numeric_limits<double>::infinity() || p.upper[i] == -std::numeric_limits<double>::infinity())
+                why = "the regularizer needs finite costs ≥ 0 and lower ≤ upper at every index";
     int bad = !why.empty();
     MPI_Allreduce(MPI_IN_PLACE, &bad, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
     if (bad) throw std::invalid_argument("solve_active_point_distributed: " + (why.empty() ? std::string("another rank's data is invalid") : why));
+    if (!p.kernel) return;
+    // The kernel balance zᵀμ = zᵀf must be reachable within the bounds (ControlProblem::check).
+    double lo = 0, hi = 0, target = 0, scale = 0;
+    for (int i = 0; i < owned; ++i) {
+        const double z = (*p.kernel)[i];
+        lo += z * p.lower[i];
+        hi += z * p.upper[i];
+        target += z * p.f[i];
+        scale += std::abs(z * p.f[i]);
+    }
+    double sums[4] = {lo, hi, target, scale};
+    MPI_Allreduce(MPI_IN_PLACE, sums, 4, MPI_DOUBLE, MPI_SUM, PETSC_COMM_WORLD);
+    const double tol = 1e-10 * sums[3];
+    if (sums[2] < sums[0] - tol || sums[2] > sums[1] + tol)
+        throw std::invalid_argument("control problem is infeasible: zᵀμ must equal zᵀf = " + std::to_string(sums[2]) +
+                                    " but the regularizer allows only [" + std::to_string(sums[0]) + ", " + std::to_string(sums[1]) + "]");
 }
 
 // The candidates of every rank, largest violation first and then by global index: the same
@@ -100,17 +117,16 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
     check_scope(p);
     const DistributedLayout& layout = p.layout;
     const int owned = layout.owned(), first = layout.first(), N = layout.size();
-    const GhostValues ghosts(layout, *p.A);
     std::unique_ptr<DistributedResponses> own;
     if (!shared) own = std::make_unique<DistributedResponses>(layout, *p.A, p.W, p.f, p.kernel);
     DistributedResponses& responses = shared ? *shared : *own;
     const int rhs_solves_before = responses.rhs_solves();
+    const GhostValues& ghosts = responses.ghosts();
     const bool balance = p.kernel.has_value();
     const double beta = balance ? layout.sum(p.kernel->dot(p.f)) : 0.0;
     const double scale = std::max(layout.max(owned ? p.f.lpNorm<Eigen::Infinity>() : 0.0), 1e-300);
     Vector b_all = responses.data_gradient();
-    int refinements = 0;
-    double residual_before_round = 0;
+    DefectCorrection correction;
 
     // The support (global indices, the same list on every rank) and its weights.
     std::vector<int> support;
@@ -158,9 +174,11 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
         while (std::abs(capacity) < std::abs(beta)) {
             double best = -std::numeric_limits<double>::infinity();
             int best_index = -1;
+            const Vector& bound = beta > 0 ? p.upper : p.lower;
             for (int i = 0; i < owned; ++i) {
                 const double key = beta * p.f[i] / z[i];
-                if (!tried[i] && !in_support[i] && key > best) best = key, best_index = first + i;
+                // Only controls that carry some of the balance (bounds open in its direction).
+                if (!tried[i] && !in_support[i] && z[i] * bound[i] != 0.0 && key > best) best = key, best_index = first + i;
             }
             const int g = layout.max_location(best, best_index).second;
             if (g < 0) break;
@@ -198,7 +216,7 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
         const int inner_cap = std::max(options.max_inner_iterations, 4 * s);
         const SupportSolution sol = solve_support_problem(sp, x_support, nu, inner_cap, &factor);
         if (!sol.converged)
-            throw std::runtime_error("active-point solver: the problem on " + std::to_string(s) + " atoms failed: " + sol.failure);
+            throw CollectiveFailure("active-point solver: the problem on " + std::to_string(s) + " atoms failed: " + sol.failure);
         nu = sol.nu;
         // 5. Drop the zeros.
         mu.setZero();
@@ -245,7 +263,7 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
         result.phi = phi;
         result.mu = mu;
         result.certificate = cert;
-        const bool done = std::abs(cert.relative_gap()) <= options.gap_tolerance && worst <= options.tolerance * scale;
+        const bool done = active_point_done(cert, worst, scale, options);
         // 3. Insert the local maxima of the violation (over A's graph) off the support: each
         // rank tests its rows against its neighbours' values, ghosts included.
         int inserted = 0;
@@ -280,7 +298,8 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
         if (!done && too_dense(support.size())) {
             result.stopped_early = true;
             result.note = "the support grew to " + std::to_string(support.size()) + " of " + std::to_string(N) +
-                          " controls: not a sparse optimum";
+                          " controls: not a sparse optimum; the distributed solver has no semismooth Newton to hand over "
+                          "to (a run on one rank does)";
             break;
         }
         if (done) {
@@ -288,12 +307,10 @@ DistributedSolveResult solve_active_point_distributed(const DistributedControlPr
             break;
         }
         if ((inserted == 0 || stagnant) && outer > 0) {
-            // Defect correction, as in solve_active_point: move b by the difference between the
-            // fresh φ and the model's on the support (each owner its atoms' entries).
-            const bool stalled = refinements > 0 && worst > 0.5 * residual_before_round;
-            residual_before_round = worst;
-            if (refinements++ >= 3 || stalled) {
-                result.converged = std::abs(cert.relative_gap()) <= options.accept_gap && worst <= options.accept_gap * scale;
+            // Defect correction (active_point_rules.hpp), or the end; each owner moves its
+            // atoms' entries of b.
+            if (!correction.another_round(worst)) {
+                result.converged = DefectCorrection::accepted(cert, worst, scale, options);
                 break;
             }
             responses.require(support);

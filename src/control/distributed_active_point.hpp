@@ -15,6 +15,7 @@
 // solves, no Gram memory cap.
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -23,6 +24,13 @@
 #include "control/distributed_layout.hpp"
 
 namespace madcones::control {
+
+// A failure every rank meets alike (it follows from replicated or reduced data), so every
+// rank throws it and they stop together; any other exception on the distributed path may be
+// one rank's alone, and the ranks cannot agree on it (madcones aborts them).
+struct CollectiveFailure : std::runtime_error {
+    using std::runtime_error::runtime_error;
+};
 
 struct DistributedControlProblem {
     DistributedLayout layout;
@@ -50,7 +58,8 @@ struct DistributedSolveResult {
 
 class DistributedResponses;
 
-// Collective. Throws std::invalid_argument (on every rank) for data outside the scope above.
+// Collective. Throws std::invalid_argument (on every rank) for data outside the scope above or
+// an infeasible kernel balance, CollectiveFailure if a support problem fails.
 // `responses`, if given, supplies the factorisation and the Gram matrix (and keeps what this
 // solve adds): it must have been made for this problem's A, W, f and kernel — problems that
 // differ only in cost and bounds (a re-optimisation on a fixed support) share it. The solve

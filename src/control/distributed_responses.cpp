@@ -1,5 +1,7 @@
 #include "control/distributed_responses.hpp"
 
+#include "control/distributed_active_point.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -24,7 +26,7 @@ RowMatrix grounded(const DistributedLayout& layout, const RowMatrix& A, int grou
 
 DistributedResponses::DistributedResponses(const DistributedLayout& layout, const RowMatrix& A, const Vector& W, const Vector& f,
                                            const std::optional<Vector>& kernel)
-    : layout_(layout), W_(W), f_(f), z_(kernel) {
+    : layout_(layout), ghosts_(layout, A), W_(W), f_(f), z_(kernel) {
     if (z_) {
         int local = -1;
         double best = -1;
@@ -42,7 +44,7 @@ DistributedResponses::DistributedResponses(const DistributedLayout& layout, cons
         try {
             factor_ = std::make_unique<PetscStateFactor>(G, false);
         } catch (const PetscStateFactorFailure&) {
-            throw std::runtime_error("the state operator is singular beyond its declared kernel");
+            throw CollectiveFailure("the state operator is singular beyond its declared kernel");
         }
     }
 }
@@ -95,9 +97,21 @@ const Vector& DistributedResponses::data_gradient() const {
 
 void DistributedResponses::require(const std::vector<int>& atoms) {
     std::vector<int> fresh;
+    std::unordered_map<int, char> seen;
     for (int i : atoms)
-        if (!slot_.count(i) && std::find(fresh.begin(), fresh.end(), i) == fresh.end()) fresh.push_back(i);
+        if (!slot_.count(i) && seen.emplace(i, 1).second) fresh.push_back(i);
     if (fresh.empty()) return;
+    // Blocks of right-hand sides, a few hundred MB of the largest rank's rows at a time (as
+    // AtomResponses); the same size on every rank, from the layout.
+    int largest = 1;
+    for (int r = 0; r < layout_.ranks(); ++r) largest = std::max(largest, layout_.offsets[r + 1] - layout_.offsets[r]);
+    const int block = std::clamp(static_cast<int>(2.5e8 / (2.0 * sizeof(double) * largest)), 1, 128);
+    for (size_t start = 0; start < fresh.size(); start += block)
+        solve_new(std::vector<int>(fresh.begin() + static_cast<long>(start),
+                                   fresh.begin() + static_cast<long>(std::min(fresh.size(), start + block))));
+}
+
+void DistributedResponses::solve_new(const std::vector<int>& fresh) {
     const int k = static_cast<int>(fresh.size()), first = met(), owned = layout_.owned();
     // The balanced unit controls ê_a = e_a − z_a q, their state responses Π A⁻¹ ê_a, and the
     // responses' adjoints R_a (the Gram matrix's columns over every control).

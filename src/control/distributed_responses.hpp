@@ -32,6 +32,8 @@ public:
     Eigen::MatrixXd gram(const std::vector<int>& atoms) const;
     double gram(int i, int j) const { return G_(slot_.at(i), slot_.at(j)); }
 
+    // A's rows with their ghost values (for A x and neighbourhood tests), shared by the solves.
+    const GhostValues& ghosts() const { return ghosts_; }
     int ground() const { return ground_; }
     int rhs_solves() const { return rhs_solves_; }
     int met() const { return static_cast<int>(atom_of_slot_.size()); }
@@ -41,10 +43,12 @@ public:
 private:
     void balance(Eigen::MatrixXd& R) const;
     Eigen::MatrixXd solve(Eigen::MatrixXd R) const;  // grounded solve of owned rows
+    void solve_new(const std::vector<int>& fresh);    // one block of new atoms' Gram rows
     Vector project(Vector v) const;
     Vector balanced_dual(Vector phi) const;
 
     const DistributedLayout& layout_;
+    GhostValues ghosts_;
     const Vector &W_, &f_;
     std::optional<Vector> z_;
     int ground_ = -1;

@@ -199,11 +199,12 @@ Eigen::MatrixXd PetscStateFactor::solve_owned(const Eigen::MatrixXd& R, bool tra
     const Impl& s = *impl_;
     const int k = static_cast<int>(R.cols());
     const int mine = s.row_end - s.row_begin;
-    if (R.rows() != mine) throw std::invalid_argument("PetscStateFactor::solve_owned: the block does not have this rank's rows");
-    // Every rank must take the same branch: MUMPS refuses an empty block, so all skip it.
-    int columns = k;
-    MPI_Allreduce(MPI_IN_PLACE, &columns, 1, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
-    if (columns == 0) return Eigen::MatrixXd(mine, 0);
+    // Every rank must take the same branch: a block of the wrong rows (a caller's error) is
+    // refused by all, and an empty block skipped by all (MUMPS refuses one).
+    int shape[2] = {k, R.rows() != mine ? 1 : 0};
+    MPI_Allreduce(MPI_IN_PLACE, shape, 2, MPI_INT, MPI_MAX, PETSC_COMM_WORLD);
+    if (shape[1]) throw std::invalid_argument("PetscStateFactor::solve_owned: a rank's block does not have its rows");
+    if (shape[0] == 0) return Eigen::MatrixXd(mine, 0);
     const MPI_Comm comm = PETSC_COMM_WORLD;
     Eigen::MatrixXd out(mine, k);
     if (s.factor && (symmetric_ || !transposed)) {

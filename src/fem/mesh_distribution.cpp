@@ -1,6 +1,7 @@
 #include "fem/mesh_distribution.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 #include <stdexcept>
 
@@ -62,8 +63,10 @@ struct Part {
     std::vector<double> positions;
 };
 
-Part pack_part(const SurfaceMesh& whole, const std::vector<int>& owner, const std::vector<int>& partition_index,
-               const std::vector<int>& owned_in_order, int r, std::vector<int>& local_of) {
+// `owned_in_order`: the rank's vertices; `triangles`: those touching one of them, in
+// increasing order. `local_of` is all −1 on entry and on return.
+Part pack_part(const SurfaceMesh& whole, const std::vector<int>& partition_index, const std::vector<int>& owned_in_order,
+               std::span<const int> triangles, std::vector<int>& local_of) {
     Part p;
     p.owned = static_cast<int>(owned_in_order.size());
     for (int v : owned_in_order) {
@@ -71,10 +74,8 @@ Part pack_part(const SurfaceMesh& whole, const std::vector<int>& owner, const st
         p.input.push_back(v);
     }
     std::vector<int> ghosts;
-    const int m = whole.num_triangles();
-    for (int t = 0; t < m; ++t) {
+    for (int t : triangles) {
         const int a = whole.triangles(t, 0), b = whole.triangles(t, 1), c = whole.triangles(t, 2);
-        if (owner[a] != r && owner[b] != r && owner[c] != r) continue;
         for (int v : {a, b, c})
             if (local_of[v] == -1) {
                 local_of[v] = -2;  // a ghost, numbered below
@@ -86,9 +87,8 @@ Part pack_part(const SurfaceMesh& whole, const std::vector<int>& owner, const st
         local_of[v] = static_cast<int>(p.input.size());
         p.input.push_back(v);
     }
-    for (int t = 0; t < m; ++t) {
+    for (int t : triangles) {
         const int a = whole.triangles(t, 0), b = whole.triangles(t, 1), c = whole.triangles(t, 2);
-        if (owner[a] != r && owner[b] != r && owner[c] != r) continue;
         p.triangles.insert(p.triangles.end(), {local_of[a], local_of[b], local_of[c]});
     }
     p.global.resize(p.input.size());
@@ -121,8 +121,12 @@ DistributedMesh distribute_mesh(const SurfaceMesh* whole, const VertexPartitione
     int rank = 0, ranks = 1;
     MPI_Comm_rank(comm, &rank);
     MPI_Comm_size(comm, &ranks);
-    int n = rank == 0 && whole ? whole->num_vertices() : 0;
+    // Rank 0 must have the mesh; its vertex graph (6 entries per triangle before merging)
+    // must fit int offsets. Either failing is told to every rank.
+    int n = rank != 0 ? 0 : !whole ? -1 : whole->num_triangles() > std::numeric_limits<int>::max() / 6 ? -2 : whole->num_vertices();
     MPI_Bcast(&n, 1, MPI_INT, 0, comm);
+    if (n == -1) throw std::invalid_argument("distribute_mesh: rank 0 has no mesh to distribute");
+    if (n == -2) throw std::invalid_argument("distribute_mesh: more than 357 million triangles (the vertex graph's offsets are 32-bit)");
     const std::vector<int> block = even_blocks(n, ranks);
 
     // 1. The vertex graph, in even blocks of the input numbering, to the partitioner.
@@ -179,9 +183,30 @@ DistributedMesh distribute_mesh(const SurfaceMesh* whole, const VertexPartitione
             partition_index[v] = next[owner[v]]++;
             owned_in_order[owner[v]].push_back(v);
         }
+        // Each rank's triangles (those touching a vertex it owns), bucketed once: a triangle
+        // goes to the one to three ranks owning its vertices.
+        const int m = whole->num_triangles();
+        std::vector<int> tri_start(ranks + 1, 0), tri_list;
+        auto owners_of = [&](int t, int* out) {
+            int k = 0;
+            for (int c = 0; c < 3; ++c) {
+                const int r = owner[whole->triangles(t, c)];
+                if (std::find(out, out + k, r) == out + k) out[k++] = r;
+            }
+            return k;
+        };
+        int seen[3];
+        for (int t = 0; t < m; ++t)
+            for (int k = 0, count = owners_of(t, seen); k < count; ++k) ++tri_start[seen[k] + 1];
+        std::partial_sum(tri_start.begin(), tri_start.end(), tri_start.begin());
+        tri_list.resize(tri_start.back());
+        std::vector<int> fill(tri_start.begin(), tri_start.end() - 1);
+        for (int t = 0; t < m; ++t)
+            for (int k = 0, count = owners_of(t, seen); k < count; ++k) tri_list[fill[seen[k]]++] = t;
+        auto triangles_of = [&](int r) { return std::span<const int>(tri_list.data() + tri_start[r], tri_start[r + 1] - tri_start[r]); };
         std::vector<int> local_of(n, -1);
         for (int r = 1; r < ranks; ++r) {
-            const Part p = pack_part(*whole, owner, partition_index, owned_in_order[r], r, local_of);
+            const Part p = pack_part(*whole, partition_index, owned_in_order[r], triangles_of(r), local_of);
             std::vector<int>().swap(owned_in_order[r]);
             const int sizes[3] = {p.owned, static_cast<int>(p.input.size()), static_cast<int>(p.triangles.size() / 3)};
             MPI_Send(sizes, 3, MPI_INT, r, kTagSizes, comm);
@@ -190,7 +215,7 @@ DistributedMesh distribute_mesh(const SurfaceMesh* whole, const VertexPartitione
             MPI_Send(p.input.data(), static_cast<int>(p.input.size()), MPI_INT, r, kTagInts, comm);
             MPI_Send(p.positions.data(), static_cast<int>(p.positions.size()), MPI_DOUBLE, r, kTagPositions, comm);
         }
-        return unpack(pack_part(*whole, owner, partition_index, owned_in_order[0], 0, local_of), offsets, 0);
+        return unpack(pack_part(*whole, partition_index, owned_in_order[0], triangles_of(0), local_of), offsets, 0);
     }
     int sizes[3] = {0, 0, 0};
     MPI_Recv(sizes, 3, MPI_INT, 0, kTagSizes, comm, MPI_STATUS_IGNORE);

@@ -113,7 +113,8 @@ with tempfile.TemporaryDirectory() as tmp:
         f.write("OFF\n3 1 0\n0 0 0\n1 0 0\n")
     for what, args in [("a missing file", [os.path.join(tmp, "absent.off")]),
                        ("a truncated file", [bad]),
-                       ("a bad option", [os.path.join(meshes, "cow.off"), "--lambda", "-1"])]:
+                       ("a bad option", [os.path.join(meshes, "cow.off"), "--lambda", "-1"]),
+                       ("an infeasible problem", [os.path.join(meshes, "cow.off"), "--no-cones"])]:
         out_dir = os.path.join(tmp, "bad-" + what.replace(" ", "-"))
         try:
             rc, out, err = run(args + ["--solver", "pdap", "--backend", "petsc", "--output", f"{out_dir}/x"], ranks=2,

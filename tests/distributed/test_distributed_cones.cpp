@@ -150,4 +150,16 @@ TEST_CASE("the distributed cone problem refuses what it does not support, on eve
     CHECK_THROWS_WITH(problems::make_distributed_cone_problem("dirichlet", d, local_geo, s), Catch::Contains("needs a mesh with boundary"));
     s.free_cones = {3};
     CHECK_THROWS_WITH(problems::make_distributed_cone_problem("closed", d, local_geo, s), Catch::Contains("no free cones"));
+    // Gauss–Bonnet cannot be met: refused before any solve (not a runaway search for atoms).
+    problems::ConeSettings none;
+    none.allow_cones = false;
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("closed", d, local_geo, none),
+                      Catch::Contains("infeasible: Gauss–Bonnet needs the cones to total 2πχ = 4π (χ = 2)"));
+    const fem::SurfaceMesh genus3 = unit_area_cgal_mesh("elephant.off");
+    const fem::DistributedMesh e = distribute(genus3);
+    const fem::Topology e_top(e.local.triangles, e.local.num_vertices());
+    const fem::MeshGeometry e_geo(e.local, e_top);
+    problems::ConeSettings positive;
+    positive.angle_lower = 0.0;
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("closed", e, e_geo, positive), Catch::Contains("χ = -4"));
 }

@@ -76,8 +76,11 @@ void place_merged_cone(ConeCluster& c, const std::vector<std::vector<int>>& ring
         double best_cost = std::numeric_limits<double>::infinity();
         for (int candidate : c.members) {
             const auto d = distances_within(candidate, member, ring, mesh);
+            // Summed in the members' order, not the hash map's: ties between candidates
+            // are then broken the same way whatever numbers the vertices carry.
             double cost = 0.0;
-            for (const auto& [v, dv] : d) cost += std::abs(c.angles[slot[v]]) * dv * dv;
+            for (size_t j = 0; j < c.members.size(); ++j)
+                if (const auto it = d.find(c.members[j]); it != d.end()) cost += std::abs(c.angles[j]) * it->second * it->second;
             if (cost < best_cost) best_cost = cost, best = candidate;
         }
     }

@@ -171,7 +171,7 @@ DistributedConeResult solve_cones_distributed(const DistributedConeProblem& prob
             }
         }
         control::DistributedSolveResult s = control::solve_active_point_distributed(restricted, {}, &responses, support);
-        if (!s.converged) throw std::runtime_error("re-optimisation did not converge");
+        if (!s.converged) throw control::CollectiveFailure("re-optimisation did not converge");
         return s;
     };
     try {
@@ -200,7 +200,7 @@ DistributedConeResult solve_cones_distributed(const DistributedConeProblem& prob
         r.final_u = s.u;
         r.reoptimized = true;
         r.reoptimization_rhs_solves = solves;
-    } catch (const std::exception& e) {
+    } catch (const control::CollectiveFailure& e) {  // only what every rank meets alike: they go on together
         r.reoptimization_note = e.what();
     }
     return r;

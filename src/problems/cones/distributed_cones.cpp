@@ -1,5 +1,8 @@
 #include "problems/cones/distributed_cones.hpp"
 
+#include <cmath>
+#include <cstdio>
+#include <numbers>
 #include <stdexcept>
 
 namespace madcones::problems {
@@ -66,6 +69,24 @@ DistributedConeProblem make_distributed_cone_problem(const std::string& requeste
     p.cost = fem::Vector::Constant(controls, cost);
     p.lower = fem::Vector::Constant(controls, settings.allow_cones ? settings.angle_lower : 0.0);
     p.upper = fem::Vector::Constant(controls, settings.allow_cones ? settings.angle_upper : 0.0);
+    if (variant == "closed") {
+        // Gauss–Bonnet: the cones must total 2πχ = Σ Ω within their bounds (as
+        // ConeProblem::check_gauss_bonnet_feasible says it, on every rank).
+        const double total = p.layout.sum(p.f.sum()), tol = 1e-9 * (1 + std::abs(total));
+        const int n = p.layout.size();
+        const double lo = settings.allow_cones ? n * settings.angle_lower : 0.0, hi = settings.allow_cones ? n * settings.angle_upper : 0.0;
+        if (total < lo - tol || total > hi + tol) {
+            auto fmt = [](double x) {
+                char buf[32];
+                std::snprintf(buf, sizeof buf, "%.4gπ", x / std::numbers::pi);
+                return std::string(buf);
+            };
+            const int chi = static_cast<int>(std::lround(total / (2 * std::numbers::pi)));
+            throw std::invalid_argument("infeasible: Gauss–Bonnet needs the cones to total 2πχ = " + fmt(total) + " (χ = " +
+                                        std::to_string(chi) + "), but the angle bounds and masks allow only [" + fmt(lo) + ", " +
+                                        fmt(hi) + "]");
+        }
+    }
     return out;
 }
 
