@@ -80,8 +80,7 @@ bool distributed_requested(const RunOptions& o) {
 std::string distributed_unsupported(const RunOptions& o) {
     if (o.max_rms_u || o.max_cones) return "the cone budgets are not distributed";
     if (o.multires) return "--multires is not distributed";
-    if (o.variant != "auto" && o.variant != "closed" && o.variant != "dirichlet")
-        return "the distributed solver has the closed and dirichlet variants, not " + o.variant;
+    if (o.variant == "l1-foil") return "the distributed solver does not have the l1-foil variant";
     if (o.feature_size_weights || !o.cone_weight_file.empty() || !o.distortion_weight_file.empty())
         return "per-vertex weights are not distributed";
     if (!o.no_cone_file.empty() || !o.no_distortion_file.empty()) return "vertex masks are not distributed";
@@ -183,6 +182,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         if (o.angle_lower) settings.angle_lower = *o.angle_lower;
         if (o.angle_upper) settings.angle_upper = *o.angle_upper;
         settings.allow_cones = o.allow_cones;
+        settings.boundary_lambda = o.boundary_lambda;
         problems::DistributedConeProblem problem;
         try {
             problem = problems::make_distributed_cone_problem(o.variant, d, geo, settings);
@@ -201,7 +201,8 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         result = problems::solve_cones_distributed(problem, d, opt);
 
         // 3. The fields the results files hold, on every rank's vertices: u, φ (0 on a
-        // Dirichlet boundary) and the flattened boundary's curvature k − (L u) there.
+        // Dirichlet boundary) and the flattened boundary's curvature (k − (L u) on a Dirichlet
+        // boundary, the boundary controls on a free one).
         const int owned = d.owned;
         auto on_vertices = [&](const fem::Vector& per_control) {
             fem::Vector v = fem::Vector::Zero(owned);
@@ -210,6 +211,8 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         };
         const fem::Vector u = on_vertices(result.solve.u);
         fem::Vector boundary_curvature = fem::Vector::Zero(owned);
+        for (size_t c = 0; c < problem.vertex_of_control.size(); ++c)  // a free boundary's: its controls
+            if (problem.boundary_site[c]) boundary_curvature[problem.vertex_of_control[c]] = result.solve.mu[static_cast<Eigen::Index>(c)];
         if (problem.variant == "dirichlet") {
             const control::DistributedLayout vertices{d.offsets, d.rank};
             const auto L = fem::owned_rows(geo.cotan_laplacian(), d);
@@ -227,7 +230,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         const fem::Vector m = geo.lumped_mass().head(owned);
         const control::DistributedLayout vertices{d.offsets, d.rank};
         const double area = vertices.sum(m.sum());
-        const double mean = problem.variant == "closed" ? vertices.sum(m.dot(u_final)) / area : 0.0;
+        const double mean = problem.control.kernel ? vertices.sum(m.dot(u_final)) / area : 0.0;
         const fem::Vector centred = u_final.array() - mean;
         rms_u = std::sqrt(vertices.sum(m.dot(centred.cwiseProduct(centred))) / area);
     }  // the factorisation, the local mesh's geometry and the problem are freed here

@@ -7,7 +7,7 @@
 //
 // What it does not do (yet) is refused with a one-line reason, and the run is then the
 // replicated one (every rank the whole problem, only the factorisation distributed): the
-// budgets, --multires, variants other than closed and dirichlet, per-vertex weights, masks
+// budgets, --multires, the l1-foil variant, per-vertex weights, masks
 // and free cones, and meshes of several components. The flattening is not distributed:
 // madcones-flatten makes it from the cone file, serially.
 #include <memory>

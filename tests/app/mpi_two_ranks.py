@@ -1,9 +1,10 @@
 #!/usr/bin/python3
 """madcones under `mpirun -n 2` (doc/distributed.md): the distributed active-point solver (mesh
 partitioned, each rank its rows and entries, MUMPS over the two ranks) gives the serial
-solve's objective (to 1e-9 relative) and cones on cow, mushroom, lion-head and elephant, one
+solve's objective (to 1e-9 relative) and cones on cow, mushroom, lion-head, elephant and
+mushroom's free (Neumann) boundary, one
 JSON document and one copy of every message, a results file whose datasets equal the serial
-run's to 1e-9; what the distributed path does not cover (a variant, several components) says
+run's to 1e-9; what the distributed path does not cover (free cones, several components) says
 so once and runs replicated, with the serial optimum; madcones-flatten reports and writes
 once; bad input and bad options exit non-zero with one error line and no files, never a hang.
 
@@ -35,13 +36,16 @@ def run(args, ranks=None, timeout=240):
 
 
 with tempfile.TemporaryDirectory() as tmp:
-    for name in ["cow.off", "mushroom.off", "lion-head.off", "elephant.off"]:
+    for name, variant in [("cow.off", "auto"), ("mushroom.off", "auto"), ("lion-head.off", "auto"), ("elephant.off", "auto"),
+                          ("mushroom.off", "neumann")]:
         mesh = os.path.join(meshes, name)
-        stem = name.split(".")[0]
+        stem = name.split(".")[0] + ("" if variant == "auto" else "-" + variant)
+        name = name + ("" if variant == "auto" else " --variant " + variant)
         # (--no-flatten: the distributed run does not flatten; madcones-flatten does, below)
-        rc_s, out_s, err_s = run([mesh, "--solver", "pdap", "--json", "-q", "--no-flatten", "--output", f"{tmp}/s-{stem}"])
-        rc_p, out_p, err_p = run([mesh, "--solver", "pdap", "--backend", "petsc", "--json", "-q", "--output",
-                                  f"{tmp}/p-{stem}"], ranks=2)
+        rc_s, out_s, err_s = run([mesh, "--variant", variant, "--solver", "pdap", "--json", "-q", "--no-flatten", "--output",
+                                  f"{tmp}/s-{stem}"])
+        rc_p, out_p, err_p = run([mesh, "--variant", variant, "--solver", "pdap", "--backend", "petsc", "--json", "-q",
+                                  "--output", f"{tmp}/p-{stem}"], ranks=2)
         check(rc_s == 0 and rc_p == 0, f"{name}: exit statuses {rc_s} (serial), {rc_p} (2 ranks): {err_p[-400:]}")
         if rc_s or rc_p:
             continue
@@ -85,7 +89,7 @@ with tempfile.TemporaryDirectory() as tmp:
         for base in (0, 4):
             for t in ((0, 2, 1), (0, 1, 3), (0, 3, 2), (1, 2, 3)):
                 f.write("3 %d %d %d\n" % tuple(base + v for v in t))
-    for what, args, why in [("--variant neumann", [os.path.join(meshes, "mushroom.off"), "--variant", "neumann"], "not neumann"),
+    for what, args, why in [("--free-cones", [os.path.join(meshes, "cow.off"), "--free-cones", "0"], "free cones are not distributed"),
                             ("two components", [two], "several connected components")]:
         rc_s, out_s, _ = run(args + ["--solver", "pdap", "--json", "--no-flatten"])
         rc_p, out_p, err_p = run(args + ["--solver", "pdap", "--backend", "petsc", "--json", "--no-flatten"], ranks=2)

@@ -98,13 +98,18 @@ TEST_CASE("the distributed active-point solver finds the serial optimum", "[dist
 
 TEST_CASE("solve_cones_distributed gives solve_cones' raw, merged and final cones", "[distributed][cones]") {
     // elephant: 40 atoms in clusters that merge; cow: 8 final cones; lion-head: a cluster of
-    // three on the Dirichlet disc.
-    for (const std::string name : {"cow.off", "elephant.off", "lion-head.off", "mushroom.off"}) {
-        INFO(name);
+    // three on the Dirichlet disc; the free-boundary variants on mushroom and lion-head (their
+    // boundary controls stay through the merges and the re-optimisation).
+    const std::vector<std::pair<std::string, std::string>> cases = {
+        {"cow.off", "auto"},          {"elephant.off", "auto"},       {"lion-head.off", "auto"},
+        {"mushroom.off", "auto"},     {"mushroom.off", "neumann"},    {"lion-head.off", "optimal-dirichlet"},
+        {"lion-head.off", "polygonal"}, {"mushroom.off", "convex"}};
+    for (const auto& [name, variant] : cases) {
+        INFO(name << " --variant " << variant);
         const fem::SurfaceMesh whole = unit_area_cgal_mesh(name);
         const fem::Topology top(whole.triangles, whole.num_vertices());
         const fem::MeshGeometry geo(whole, top);
-        const auto serial_problem = problems::make_cone_problem("auto", geo, {});
+        const auto serial_problem = problems::make_cone_problem(variant, geo, {});
         auto backend = control::make_backend("cholmod");
         problems::ConeSolveOptions opt;
         opt.method = "pdap";
@@ -113,8 +118,10 @@ TEST_CASE("solve_cones_distributed gives solve_cones' raw, merged and final cone
         const fem::DistributedMesh d = distribute(whole);
         const fem::Topology local_top(d.local.triangles, d.local.num_vertices());
         const fem::MeshGeometry local_geo(d.local, local_top);
-        const auto dp = problems::make_distributed_cone_problem("auto", d, local_geo, {});
+        const auto dp = problems::make_distributed_cone_problem(variant, d, local_geo, {});
+        CHECK(dp.variant == serial_problem->variant());
         const problems::DistributedConeResult dist = problems::solve_cones_distributed(dp, d, opt);
+        CHECK(dist.solve.certificate.primal == Approx(serial.solve.certificate.primal).epsilon(1e-9));
 
         auto same_cones = [](const std::vector<problems::Cone>& a, const std::vector<problems::Cone>& b) {
             if (a.size() != b.size()) return false;
@@ -146,8 +153,9 @@ TEST_CASE("the distributed cone problem refuses what it does not support, on eve
     const fem::Topology local_top(d.local.triangles, d.local.num_vertices());
     const fem::MeshGeometry local_geo(d.local, local_top);
     problems::ConeSettings s;
-    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("neumann", d, local_geo, s), Catch::Contains("not neumann"));
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("l1-foil", d, local_geo, s), Catch::Contains("does not have the l1-foil"));
     CHECK_THROWS_WITH(problems::make_distributed_cone_problem("dirichlet", d, local_geo, s), Catch::Contains("needs a mesh with boundary"));
+    CHECK_THROWS_WITH(problems::make_distributed_cone_problem("neumann", d, local_geo, s), Catch::Contains("needs a mesh with boundary"));
     s.free_cones = {3};
     CHECK_THROWS_WITH(problems::make_distributed_cone_problem("closed", d, local_geo, s), Catch::Contains("no free cones"));
     // Gauss–Bonnet cannot be met: refused before any solve (not a runaway search for atoms).

@@ -101,12 +101,22 @@ DistributedConeResult solve_cones_distributed(const DistributedConeProblem& prob
     r.solve = control::solve_active_point_distributed(cp, ap, &responses);
     auto energy = [&](const fem::Vector& u) { return 0.5 * layout.sum(u.dot(cp.W.cwiseProduct(u))); };
 
-    // The controls' vertices in the whole mesh's numbering, for the atoms (every rank).
-    fem::Vector input_of_control(layout.owned());
-    for (int c = 0; c < layout.owned(); ++c) input_of_control[c] = mesh.input[problem.vertex_of_control[c]];
+    // The controls' vertices in the whole mesh's numbering, for the atoms (every rank); the
+    // atoms at boundary sites (a free boundary's curvature) are not cones.
+    fem::Vector input_of_control(layout.owned()), is_boundary_site(layout.owned());
+    for (int c = 0; c < layout.owned(); ++c) {
+        input_of_control[c] = mesh.input[problem.vertex_of_control[c]];
+        is_boundary_site[c] = problem.boundary_site[c];
+    }
     const fem::Vector atom_vertex = layout.values_at(r.solve.atoms, input_of_control);
+    const fem::Vector atom_on_boundary = layout.values_at(r.solve.atoms, is_boundary_site);
     std::unordered_map<int, int> control_of_vertex;
+    std::vector<int> boundary_atoms;
     for (size_t a = 0; a < r.solve.atoms.size(); ++a) {
+        if (atom_on_boundary[static_cast<Eigen::Index>(a)] != 0.0) {
+            boundary_atoms.push_back(r.solve.atoms[a]);
+            continue;
+        }
         const int v = static_cast<int>(atom_vertex[static_cast<Eigen::Index>(a)]);
         control_of_vertex[v] = r.solve.atoms[a];
         if (std::abs(r.solve.weights[static_cast<Eigen::Index>(a)]) > options.cone_tolerance)
@@ -124,9 +134,12 @@ DistributedConeResult solve_cones_distributed(const DistributedConeProblem& prob
         return r;
     }
 
-    // Merged cones: every cone site at its cones' summed angle, the state re-solved.
+    // Merged cones: every cone site at its cones' summed angle, the boundary's curvature as
+    // the optimum had it (control_with_cones), the state re-solved.
     auto control_of = [&](const std::vector<Cone>& cones) {
         fem::Vector mu = fem::Vector::Zero(layout.owned());
+        for (int i = 0; i < layout.owned(); ++i)
+            if (problem.boundary_site[i]) mu[i] = r.solve.mu[i];
         for (const Cone& c : cones) {
             const int g = control_of_vertex.at(c.vertex);
             if (layout.owns(g)) mu[g - layout.first()] += c.angle;
@@ -151,26 +164,30 @@ DistributedConeResult solve_cones_distributed(const DistributedConeProblem& prob
         return r;
     }
 
-    // Re-optimised angles on the merged support: no cost there, every other control pinned
-    // at 0 (ConeProblem::restricted_to_support), on the same factorisation.
+    // Re-optimised angles on the merged support: no cost there, every other cone site pinned
+    // at 0, the boundary's terms as posed (ConeProblem::restricted_to_support), on the same
+    // factorisation.
     std::vector<int> support;
     for (const Cone& c : r.merged) support.push_back(control_of_vertex.at(c.vertex));
     auto solve_on = [&](const std::vector<int>& capped) {
         control::DistributedControlProblem restricted = cp;
-        restricted.cost.setZero();
         std::vector<char> keep(layout.owned(), 0), cap(layout.owned(), 0);
         for (int g : support)
             if (layout.owns(g)) keep[g - layout.first()] = 1;
         for (int g : capped)
             if (layout.owns(g)) cap[g - layout.first()] = 1;
         for (int i = 0; i < layout.owned(); ++i) {
+            if (problem.boundary_site[i]) continue;
+            restricted.cost[i] = 0.0;
             if (!keep[i]) restricted.lower[i] = restricted.upper[i] = 0.0;
             if (cap[i]) {
                 restricted.upper[i] = std::min(restricted.upper[i], kUsableAngleCap);
                 restricted.lower[i] = std::min(restricted.lower[i], restricted.upper[i]);
             }
         }
-        control::DistributedSolveResult s = control::solve_active_point_distributed(restricted, {}, &responses, support);
+        std::vector<int> start = support;
+        start.insert(start.end(), boundary_atoms.begin(), boundary_atoms.end());
+        control::DistributedSolveResult s = control::solve_active_point_distributed(restricted, {}, &responses, start);
         if (!s.converged) throw control::CollectiveFailure("re-optimisation did not converge");
         return s;
     };

@@ -4,10 +4,13 @@
 // from its local mesh, and nothing of the whole mesh is needed (doc/distributed.md).
 //
 // Variants: "closed" (a closed surface: A = L, kernel 1, f the angle defect, as
-// ClosedSurfaceCones) and "dirichlet" (u = 0 on the boundary: A = L_II, f the interior angle
-// defect, as DirichletCones with zero boundary values). Settings: λ, the angle bounds and
-// allow_cones; per-vertex weights, masks and free cones are refused (unsupported_distributed()
-// says why), as are the other variants. The mesh must already be on unit area
+// ClosedSurfaceCones), "dirichlet" (u = 0 on the boundary: A = L_II, f the interior angle
+// defect, as DirichletCones with zero boundary values), and the free-boundary ones,
+// "neumann", "optimal-dirichlet", "polygonal" and "convex" (A = L, kernel 1, f = Ω + k, the
+// boundary vertices' controls the flattened boundary's curvature with the variant's term, as
+// FreeBoundaryConeProblem). Settings: λ, the angle bounds, allow_cones and boundary_lambda;
+// per-vertex weights, masks and free cones are refused (unsupported_distributed() says why),
+// as is l1-foil. The mesh must already be on unit area
 // (fem::normalize_to_unit_area before distributing), as the serial problems are posed.
 #include <string>
 #include <vector>
@@ -22,6 +25,7 @@ struct DistributedConeProblem {
     std::string variant;
     control::DistributedControlProblem control;
     std::vector<int> vertex_of_control;  // local vertex (in the DistributedMesh) of each owned control
+    std::vector<char> boundary_site;     // per owned control: the boundary's curvature, not a cone site
 };
 
 // Empty if the distributed solver can run `variant` with `settings`, else the one-line reason.
