@@ -175,19 +175,35 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     fem::Vector raw_u, raw_phi, raw_boundary_curvature, final_u;
     double rms_u = 0;
     {
-        const fem::Topology top(d.local.triangles, d.local.num_vertices());
-        const fem::MeshGeometry geo(d.local, top);
-        problems::ConeSettings settings;
-        settings.lambda = o.lambda;
-        if (o.angle_lower) settings.angle_lower = *o.angle_lower;
-        if (o.angle_upper) settings.angle_upper = *o.angle_upper;
-        settings.allow_cones = o.allow_cones;
-        settings.boundary_lambda = o.boundary_lambda;
+        const int owned = d.owned;
+        // The problem's rows, and what the results fields need of the local geometry (its
+        // owned entries, and L's rows at Dirichlet boundary vertices); the geometry itself
+        // (local L, corner angles and cotangents, areas, topology) is freed before the solve.
         problems::DistributedConeProblem problem;
-        try {
-            problem = problems::make_distributed_cone_problem(o.variant, d, geo, settings);
-        } catch (const std::invalid_argument& e) {
-            throw std::invalid_argument(o.input + ": " + e.what());  // the same on every rank
+        fem::Vector mass, geodesic;
+        std::vector<char> on_boundary(owned);
+        Eigen::SparseMatrix<double, Eigen::RowMajor> L_boundary;
+        {
+            const fem::Topology top(d.local.triangles, d.local.num_vertices());
+            const fem::MeshGeometry geo(d.local, top);
+            problems::ConeSettings settings;
+            settings.lambda = o.lambda;
+            if (o.angle_lower) settings.angle_lower = *o.angle_lower;
+            if (o.angle_upper) settings.angle_upper = *o.angle_upper;
+            settings.allow_cones = o.allow_cones;
+            settings.boundary_lambda = o.boundary_lambda;
+            try {
+                problem = problems::make_distributed_cone_problem(o.variant, d, geo, settings);
+            } catch (const std::invalid_argument& e) {
+                throw std::invalid_argument(o.input + ": " + e.what());  // the same on every rank
+            }
+            mass = geo.lumped_mass().head(owned);
+            geodesic = geo.geodesic_curvature().head(owned);
+            for (int k = 0; k < owned; ++k) on_boundary[k] = top.is_boundary_vertex(k);
+            if (problem.variant == "dirichlet") {
+                L_boundary = fem::owned_rows(geo.cotan_laplacian(), d);
+                L_boundary.prune([&](Eigen::Index row, Eigen::Index, double) { return on_boundary[row] != 0; });
+            }
         }
         if (!o.quiet && rank == 0)
             std::fprintf(stderr, "madcones: %s: %d vertices, variant %s, λ = %g, solver pdap distributed over %d ranks (%s partition)\n",
@@ -203,7 +219,6 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         // 3. The fields the results files hold, on every rank's vertices: u, φ (0 on a
         // Dirichlet boundary) and the flattened boundary's curvature (k − (L u) on a Dirichlet
         // boundary, the boundary controls on a free one).
-        const int owned = d.owned;
         auto on_vertices = [&](const fem::Vector& per_control) {
             fem::Vector v = fem::Vector::Zero(owned);
             for (size_t c = 0; c < problem.vertex_of_control.size(); ++c) v[problem.vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
@@ -215,10 +230,9 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
             if (problem.boundary_site[c]) boundary_curvature[problem.vertex_of_control[c]] = result.solve.mu[static_cast<Eigen::Index>(c)];
         if (problem.variant == "dirichlet") {
             const control::DistributedLayout vertices{d.offsets, d.rank};
-            const auto L = fem::owned_rows(geo.cotan_laplacian(), d);
-            const fem::Vector Lu = control::GhostValues(vertices, L).apply(u);
+            const fem::Vector Lu = control::GhostValues(vertices, L_boundary).apply(u);
             for (int k = 0; k < owned; ++k)
-                if (top.is_boundary_vertex(k)) boundary_curvature[k] = geo.geodesic_curvature()[k] - Lu[k];
+                if (on_boundary[k]) boundary_curvature[k] = geodesic[k] - Lu[k];
         }
         const VertexGather gather(d);
         raw_u = gather(u);
@@ -227,7 +241,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         const fem::Vector u_final = on_vertices(result.final_u);
         final_u = gather(u_final);
         // RMS log scale factor of the final configuration (rms_log_scale.hpp), over the ranks.
-        const fem::Vector m = geo.lumped_mass().head(owned);
+        const fem::Vector& m = mass;
         const control::DistributedLayout vertices{d.offsets, d.rank};
         const double area = vertices.sum(m.sum());
         const double mean = problem.control.kernel ? vertices.sum(m.dot(u_final)) / area : 0.0;
