@@ -1,27 +1,15 @@
 #include "control/distributed_responses.hpp"
 
-#include "control/distributed_active_point.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "control/distributed_active_point.hpp"  // CollectiveFailure
 
 namespace madcones::control {
 
 namespace {
 using RowMatrix = Eigen::SparseMatrix<double, Eigen::RowMajor>;
-
-// Row and column `ground` replaced by the identity (state_operator.hpp), in this rank's rows.
-RowMatrix grounded(const DistributedLayout& layout, const RowMatrix& A, int ground) {
-    RowMatrix G = A;
-    if (ground < 0) return G;
-    for (int i = 0; i < G.outerSize(); ++i) {
-        const int row = layout.first() + i;
-        for (RowMatrix::InnerIterator it(G, i); it; ++it)
-            if (row == ground || it.col() == ground) it.valueRef() = row == it.col() ? 1.0 : 0.0;
-    }
-    return G;
-}
 }  // namespace
 
 DistributedResponses::DistributedResponses(const DistributedLayout& layout, const RowMatrix& A, const Vector& W, const Vector& f,
@@ -37,12 +25,12 @@ DistributedResponses::DistributedResponses(const DistributedLayout& layout, cons
         zWz_ = layout.sum(Wz_.dot(*z_));
         zz_ = layout.sum(z_->squaredNorm());
     }
-    const RowMatrix G = grounded(layout, A, ground_);
+    // Grounded as PETSc receives the rows (row and column ground_ the identity).
     try {
-        factor_ = std::make_unique<PetscStateFactor>(G, true);
+        factor_ = std::make_unique<PetscStateFactor>(A, true, ground_);
     } catch (const PetscStateFactorFailure&) {
         try {
-            factor_ = std::make_unique<PetscStateFactor>(G, false);
+            factor_ = std::make_unique<PetscStateFactor>(A, false, ground_);
         } catch (const PetscStateFactorFailure&) {
             throw CollectiveFailure("the state operator is singular beyond its declared kernel");
         }

@@ -2,6 +2,7 @@
 
 #include <petscksp.h>
 
+#include <algorithm>
 #include <stdexcept>
 #include <string>
 #include <type_traits>
@@ -82,7 +83,7 @@ Eigen::SparseMatrix<double, Eigen::RowMajor> default_owned_rows(const SparseMatr
 
 PetscStateFactor::PetscStateFactor(const SparseMatrix& A, bool symmetric) : PetscStateFactor(default_owned_rows(A), symmetric) {}
 
-PetscStateFactor::PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& rows, bool symmetric)
+PetscStateFactor::PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& rows, bool symmetric, int ground)
     : impl_(std::make_unique<Impl>()) {
     PetscSession::ensure_initialized();
     Impl& s = *impl_;
@@ -108,10 +109,19 @@ PetscStateFactor::PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowM
             ++((it.col() >= s.row_begin && it.col() < s.row_end) ? diag : off)[i];
     MADCONES_PETSC_CHECK(MatXAIJSetPreallocation(s.matrix, 1, diag.data(), off.data(), nullptr, nullptr));
     MADCONES_PETSC_CHECK(MatSetOption(s.matrix, MAT_NO_OFF_PROC_ENTRIES, PETSC_TRUE));
+    std::vector<double> grounded_row;  // a row with the ground's column (or the ground's own row), as inserted
     for (int i = 0; i < mine; ++i) {
         const PetscInt row = s.row_begin + i;
         const int begin = rows.outerIndexPtr()[i], count = rows.outerIndexPtr()[i + 1] - begin;
-        MADCONES_PETSC_CHECK(MatSetValues(s.matrix, 1, &row, count, rows.innerIndexPtr() + begin, rows.valuePtr() + begin, INSERT_VALUES));
+        const int* columns = rows.innerIndexPtr() + begin;
+        const double* values = rows.valuePtr() + begin;
+        if (ground >= 0 && (row == ground || std::find(columns, columns + count, ground) != columns + count)) {
+            grounded_row.assign(values, values + count);
+            for (int e = 0; e < count; ++e)
+                if (row == ground || columns[e] == ground) grounded_row[e] = columns[e] == row ? 1.0 : 0.0;
+            values = grounded_row.data();
+        }
+        MADCONES_PETSC_CHECK(MatSetValues(s.matrix, 1, &row, count, columns, values, INSERT_VALUES));
     }
     MADCONES_PETSC_CHECK(MatAssemblyBegin(s.matrix, MAT_FINAL_ASSEMBLY));
     MADCONES_PETSC_CHECK(MatAssemblyEnd(s.matrix, MAT_FINAL_ASSEMBLY));

@@ -39,8 +39,10 @@ public:
     // with a preconditioner that is not a factorisation).
     PetscStateFactor(const SparseMatrix& A, bool symmetric);
     // Distributed: this rank's rows of A (owned × n, global columns), the ranks' rows
-    // consecutive in rank order; nothing else of A is needed on any rank.
-    PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& owned_rows, bool symmetric);
+    // consecutive in rank order; nothing else of A is needed on any rank. With `ground` ≥ 0,
+    // row and column `ground` are replaced by the identity as they are inserted
+    // (state_operator.hpp's grounding, without a grounded copy of the rows).
+    PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowMajor>& owned_rows, bool symmetric, int ground = -1);
     ~PetscStateFactor();
     PetscStateFactor(const PetscStateFactor&) = delete;
     PetscStateFactor& operator=(const PetscStateFactor&) = delete;
