@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <iostream>
 #include <numbers>
+#include <optional>
 
 #include "apps/madcones/component_run.hpp"
 #include "apps/madcones/distributed_run.hpp"
@@ -456,6 +457,35 @@ int finish(const RunOptions& o, const Selection& sel, const io::VertexNumbering&
     return met ? 0 : 4;
 }
 
+// On several ranks with --solver pdap --backend petsc: the distributed run and its exit
+// status, or nothing (after a note saying why) when the run has to be the replicated one.
+std::optional<int> run_distributed(const RunOptions& o, std::chrono::steady_clock::time_point t0) {
+    if (!distributed_requested(o)) return std::nullopt;
+    std::string why = distributed_unsupported(o);
+    if (why.empty()) {
+        DistributedRun d = solve_distributed(o);
+        if (d.taken && !d.run) return d.converged ? 0 : 3;  // ranks other than 0: rank 0 reports
+        if (d.taken) {
+            warn_unusable_cones(*d.run);
+            Selection sel;
+            sel.mesh = std::move(d.mesh);
+            sel.numbering = std::move(d.numbering);
+            sel.components_in_file = 1;
+            std::vector<std::unique_ptr<ComponentRun>> runs;
+            runs.push_back(std::move(d.run));
+            RunOptions without_layout = o;
+            if (o.flatten && !o.quiet)
+                std::fprintf(stderr, "madcones: note: the flattening is not distributed: madcones-flatten %s %s.cones.txt makes "
+                                     "it serially\n", o.input.c_str(), o.output_prefix.empty() ? "PREFIX" : o.output_prefix.c_str());
+            without_layout.flatten = false;
+            return finish(without_layout, sel, *sel.numbering, runs, t0);
+        }
+        why = d.why;
+    }
+    if (!o.quiet) std::fprintf(stderr, "madcones: note: not distributed (%s): every rank solves the whole problem\n", why.c_str());
+    return std::nullopt;
+}
+
 }  // namespace
 
 int run(const RunOptions& o) {
@@ -467,30 +497,7 @@ int run(const RunOptions& o) {
             throw UsageError(e.what());
         }
     }
-    if (distributed_requested(o)) {
-        std::string why = distributed_unsupported(o);
-        if (why.empty()) {
-            DistributedRun d = solve_distributed(o);
-            if (d.taken && !d.run) return d.converged ? 0 : 3;  // ranks other than 0: rank 0 reports
-            if (d.taken) {
-                warn_unusable_cones(*d.run);
-                Selection sel;
-                sel.mesh = std::move(d.mesh);
-                sel.numbering = std::move(d.numbering);
-                sel.components_in_file = 1;
-                std::vector<std::unique_ptr<ComponentRun>> runs;
-                runs.push_back(std::move(d.run));
-                RunOptions without_layout = o;
-                if (o.flatten && !o.quiet)
-                    std::fprintf(stderr, "madcones: note: the flattening is not distributed: madcones-flatten %s %s.cones.txt makes "
-                                         "it serially\n", o.input.c_str(), o.output_prefix.empty() ? "PREFIX" : o.output_prefix.c_str());
-                without_layout.flatten = false;
-                return finish(without_layout, sel, *sel.numbering, runs, t0);
-            }
-            why = d.why;
-        }
-        if (!o.quiet) std::fprintf(stderr, "madcones: note: not distributed (%s): every rank solves the whole problem\n", why.c_str());
-    }
+    if (const auto status = run_distributed(o, t0)) return *status;
 
     io::MeshReadReport report;
     io::MeshReadOptions read_options;
