@@ -68,6 +68,24 @@ Vector DistributedLayout::values_at(const std::vector<int>& globals, const Vecto
     return v.col(0);
 }
 
+namespace {
+template <class T>
+std::vector<T> all_gather_of(const std::vector<T>& mine, MPI_Datatype type) {
+    int ranks = 1;
+    MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
+    const int count = static_cast<int>(mine.size());
+    std::vector<int> counts(ranks), displs(ranks, 0);
+    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, PETSC_COMM_WORLD);
+    for (int r = 1; r < ranks; ++r) displs[r] = displs[r - 1] + counts[r - 1];
+    std::vector<T> all(static_cast<size_t>(displs.back() + counts.back()));
+    MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), displs.data(), type, PETSC_COMM_WORLD);
+    return all;
+}
+}  // namespace
+
+std::vector<int> DistributedLayout::all_gather(const std::vector<int>& mine) { return all_gather_of(mine, MPI_INT); }
+std::vector<double> DistributedLayout::all_gather(const std::vector<double>& mine) { return all_gather_of(mine, MPI_DOUBLE); }
+
 struct GhostValues::Impl {
     Vec vector = nullptr;
     ~Impl() {

@@ -36,6 +36,9 @@ struct DistributedLayout {
     double value_at(int global, const Vector& owned_values) const;
     // The same for several indices at once (one reduction).
     Vector values_at(const std::vector<int>& globals, const Vector& owned_values) const;
+    // Every rank's `mine` concatenated in rank order, on every rank (collective).
+    static std::vector<int> all_gather(const std::vector<int>& mine);
+    static std::vector<double> all_gather(const std::vector<double>& mine);
 };
 
 // This rank's rows of a distributed matrix A with the values of a distributed vector at the

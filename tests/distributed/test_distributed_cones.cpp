@@ -3,50 +3,17 @@
 // one (control::solve_active_point on problems::make_cone_problem) on libcgal-demo meshes:
 // the same objective to 1e-9 relative, a certified optimum, and the same atoms with the same
 // weights. Serially and under mpirun -n 2.
-#include <catch2/catch.hpp>
-#include <mpi.h>
-
-#include <filesystem>
 #include <map>
 
 #include "control/active_point.hpp"
-#include "control/graph_partition.hpp"
-#include "fem/geometry.hpp"
-#include "fem/mesh_distribution.hpp"
-#include "io/read_mesh.hpp"
 #include "control/backend_factory.hpp"
+#include "distributed_fixtures.hpp"
 #include "problems/cones/distributed_cone_solver.hpp"
 #include "problems/cones/distributed_cones.hpp"
 #include "problems/cones/variant_factory.hpp"
 
 using namespace madcones;
-
-namespace {
-
-fem::SurfaceMesh unit_area_cgal_mesh(const std::string& name) {
-    const std::filesystem::path path = std::filesystem::path(MADCONES_CGAL_MESHES) / name;
-    if (std::string(MADCONES_CGAL_MESHES).empty() || !std::filesystem::exists(path))
-        FAIL("libcgal-demo meshes not configured: run scripts/setup.sh (MADCONES_CGAL_MESHES)");
-    fem::SurfaceMesh mesh = io::read_mesh(path);
-    fem::normalize_to_unit_area(mesh);
-    return mesh;
-}
-
-int world_rank() {
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-}
-
-fem::DistributedMesh distribute(const fem::SurfaceMesh& whole) {
-    return fem::distribute_mesh(world_rank() == 0 ? &whole : nullptr,
-                                [](int first, int rows, std::span<const int> start, std::span<const int> adjacent) {
-                                    return control::partition_graph(first, rows, start, adjacent).target;
-                                },
-                                MPI_COMM_WORLD);
-}
-
-}  // namespace
+using namespace madcones::test;
 
 TEST_CASE("the distributed active-point solver finds the serial optimum", "[distributed][cones]") {
     const std::map<std::string, std::string> expected_variant = {

@@ -13,43 +13,12 @@
 #include <random>
 #include <set>
 
-#include "control/graph_partition.hpp"
-#include "fem/geometry.hpp"
-#include "fem/mesh_distribution.hpp"
-#include "io/read_mesh.hpp"
+#include "distributed_fixtures.hpp"
 
 using namespace madcones;
+using namespace madcones::test;
 
 namespace {
-
-fem::SurfaceMesh cgal_mesh(const std::string& name) {
-    const std::filesystem::path path = std::filesystem::path(MADCONES_CGAL_MESHES) / name;
-    if (std::string(MADCONES_CGAL_MESHES).empty() || !std::filesystem::exists(path))
-        FAIL("libcgal-demo meshes not configured: run scripts/setup.sh (MADCONES_CGAL_MESHES)");
-    return io::read_mesh(path);
-}
-
-int world_rank() {
-    int r = 0;
-    MPI_Comm_rank(MPI_COMM_WORLD, &r);
-    return r;
-}
-int world_size() {
-    int s = 1;
-    MPI_Comm_size(MPI_COMM_WORLD, &s);
-    return s;
-}
-
-std::string used_partitioner;
-fem::DistributedMesh distribute(const fem::SurfaceMesh& whole) {
-    return fem::distribute_mesh(world_rank() == 0 ? &whole : nullptr,
-                                [](int first, int rows, std::span<const int> start, std::span<const int> adjacent) {
-                                    auto p = control::partition_graph(first, rows, start, adjacent);
-                                    used_partitioner = p.partitioner;
-                                    return p.target;
-                                },
-                                MPI_COMM_WORLD);
-}
 
 // The owner of every vertex of the whole mesh, on every rank.
 std::vector<int> owners(const fem::DistributedMesh& d, int n) {
@@ -71,7 +40,8 @@ TEST_CASE("a distributed mesh's owned rows equal the whole mesh's", "[distribute
         INFO(name);
         const fem::SurfaceMesh whole = cgal_mesh(name);
         const int n = whole.num_vertices();
-        const fem::DistributedMesh d = distribute(whole);
+        std::string used_partitioner;
+        const fem::DistributedMesh d = distribute(whole, &used_partitioner);
         CHECK(used_partitioner == "ptscotch");
         REQUIRE(d.ranks() == world_size());
         REQUIRE(d.global_vertices() == n);

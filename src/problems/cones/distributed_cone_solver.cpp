@@ -1,7 +1,5 @@
 #include "problems/cones/distributed_cone_solver.hpp"
 
-#include <petscsys.h>
-
 #include <algorithm>
 #include <map>
 #include <stdexcept>
@@ -14,20 +12,6 @@ namespace madcones::problems {
 namespace {
 
 using control::DistributedLayout;
-
-// Collective: concatenates every rank's `mine` in rank order, on every rank.
-template <class T>
-std::vector<T> all_gather(const std::vector<T>& mine, MPI_Datatype type) {
-    int ranks = 1;
-    MPI_Comm_size(PETSC_COMM_WORLD, &ranks);
-    const int count = static_cast<int>(mine.size());
-    std::vector<int> counts(ranks), displs(ranks, 0);
-    MPI_Allgather(&count, 1, MPI_INT, counts.data(), 1, MPI_INT, PETSC_COMM_WORLD);
-    for (int r = 1; r < ranks; ++r) displs[r] = displs[r - 1] + counts[r - 1];
-    std::vector<T> all(static_cast<size_t>(displs.back() + counts.back()));
-    MPI_Allgatherv(mine.data(), count, type, all.data(), counts.data(), displs.data(), type, PETSC_COMM_WORLD);
-    return all;
-}
 
 // The cone vertices' positions and the edges among them, from the ranks that own them.
 // `control_of_vertex` maps each cone vertex (input numbering) to its control (global).
@@ -61,8 +45,8 @@ ConeGraph gather_cone_graph(const std::vector<Cone>& cones, const std::unordered
         ints.insert(ints.end(), r.begin(), r.end());
         for (int d = 0; d < 3; ++d) doubles.push_back(mesh.local.positions(k, d));
     }
-    const std::vector<int> all_ints = all_gather(ints, MPI_INT);
-    const std::vector<double> all_doubles = all_gather(doubles, MPI_DOUBLE);
+    const std::vector<int> all_ints = DistributedLayout::all_gather(ints);
+    const std::vector<double> all_doubles = DistributedLayout::all_gather(doubles);
     std::map<int, std::pair<Eigen::RowVector3d, std::vector<int>>> by_vertex;
     for (size_t i = 0, j = 0; i < all_ints.size(); j += 3) {
         const int v = all_ints[i], count = all_ints[i + 1];
