@@ -134,8 +134,10 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
             io::MeshReadOptions read_options;
             read_options.several_components = true;
             mesh = io::read_mesh(o.input, &report, read_options);
-            for (const auto& w : report.warnings) std::fprintf(stderr, "madcones: warning: %s\n", w.c_str());
             if (fem::Topology(mesh->triangles, mesh->num_vertices()).num_components() > 1) status = 2;
+            // (the replicated run a mesh of several components falls back to reads it again, and warns)
+            if (status == 0)
+                for (const auto& w : report.warnings) std::fprintf(stderr, "madcones: warning: %s\n", w.c_str());
         } catch (...) {
             failure = std::current_exception();
             status = 1;
