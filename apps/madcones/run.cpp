@@ -51,9 +51,14 @@ void print_summary(std::FILE* out, const ComponentRun& run) {
                  plural(top.boundary_loops().size(), "boundary loop").c_str());
     std::fprintf(out, "  problem     variant %s, λ = %g (unit-area mesh), backend %s\n", r.variant.c_str(), r.lambda,
                  r.solve.backend.c_str());
-    std::fprintf(out, "  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",
-                 r.solve.converged ? "converged" : "NOT CONVERGED", r.solve.linear_solves, r.solve.seconds,
-                 r.solve.solve_seconds);
+    if (r.solve.solver == "pdap")  // right-hand sides of one factorisation: no Newton systems to time apart
+        std::fprintf(out, "  solve       %s in %d linear solves, %d support updates, %.3f s\n",
+                     r.solve.converged ? "converged" : "NOT CONVERGED", r.solve.linear_solves, r.solve.outer_iterations,
+                     r.solve.seconds);
+    else
+        std::fprintf(out, "  solve       %s in %d linear solves, %.3f s (%.3f s in the linear solver)\n",
+                     r.solve.converged ? "converged" : "NOT CONVERGED", r.solve.linear_solves, r.solve.seconds,
+                     r.solve.solve_seconds);
     if (!r.solve.note.empty()) std::fprintf(out, "  note        %s\n", r.solve.note.c_str());
     std::fprintf(out, "  optimality  objective %.10g, duality gap %.2e (relative %.1e), KKT residual %.1e\n", c.primal, c.gap,
                  c.relative_gap(), c.kkt_residual());
