@@ -170,6 +170,10 @@ def render_convergence(f, path, dpi=110):
     several = "component" in h.dtype.names and len(set(h["component"])) > 1
     comp = h["component"] if several else np.zeros(len(h), dtype=int)
     keys = list(zip(comp, h["stage"], h["gamma"]))
+    bands = sum(1 for k in range(len(keys)) if k == 0 or keys[k] != keys[k - 1])
+    # Many bands (a long continuation, e.g. bunny00's 27): labels upright would overlap where
+    # the bands are a step or two wide, so they stand vertically.
+    upright = bands <= 10
     start = 0
     for k in range(1, len(keys) + 1):
         if k == len(keys) or keys[k] != keys[start]:
@@ -182,7 +186,8 @@ def render_convergence(f, path, dpi=110):
             label = "II" if stage == 2 else "%.0e" % gamma
             if several:
                 label = ""  # too many bands to label; the lines separate the components
-            a1.text((start + k - 1) / 2, 1.02, label, transform=a1.get_xaxis_transform(), ha="center", fontsize=7)
+            a1.text((start + k - 1) / 2, 1.02, label, transform=a1.get_xaxis_transform(), ha="center", va="bottom",
+                    fontsize=7 if upright else 6, rotation=0 if upright else 90)
             start = k
     if several:
         fig.suptitle("Moreau–Yosida continuation and exact Stage II of each of %d components (one after another)"
