@@ -56,10 +56,6 @@ std::pair<double, int> DistributedLayout::max_location(double value, int global)
     return {out.v, out.i};
 }
 
-double DistributedLayout::value_at(int global, const Vector& owned_values) const {
-    return sum(owns(global) ? owned_values[global - first()] : 0.0);
-}
-
 Vector DistributedLayout::values_at(const std::vector<int>& globals, const Vector& owned_values) const {
     Eigen::MatrixXd v = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(globals.size()), 1);
     for (size_t k = 0; k < globals.size(); ++k)

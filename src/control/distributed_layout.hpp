@@ -32,9 +32,7 @@ struct DistributedLayout {
     // The entry with the largest value over the ranks, lowest global index on ties
     // (value −∞ and index −1 if every rank passes index −1).
     std::pair<double, int> max_location(double value, int global) const;
-    // The value a single rank contributes (the owner of `global`), on every rank.
-    double value_at(int global, const Vector& owned_values) const;
-    // The same for several indices at once (one reduction).
+    // The owners' entries at `globals`, on every rank (one reduction).
     Vector values_at(const std::vector<int>& globals, const Vector& owned_values) const;
     // Every rank's `mine` concatenated in rank order, on every rank (collective).
     static std::vector<int> all_gather(const std::vector<int>& mine);
@@ -51,11 +49,10 @@ public:
     GhostValues(const GhostValues&) = delete;
     GhostValues& operator=(const GhostValues&) = delete;
 
-    // Collective: the owned entries and, after them, the ghosts' (in ghost_indices() order).
+    // Collective: the owned entries and, after them, the ghosts' (ascending global index).
     Vector with_ghosts(const Vector& owned_values) const;
     // Local index (owned first, then ghosts) of every global index this rank's rows use.
     int local_index(int global) const;
-    const std::vector<int>& ghost_indices() const { return ghosts_; }
     // Collective: this rank's entries of A x, from its entries of x.
     Vector apply(const Vector& owned_values) const { return local_rows_ * with_ghosts(owned_values); }
     // The rows with local column indices (owned first, then ghosts).

@@ -181,7 +181,6 @@ PetscStateFactor::PetscStateFactor(const Eigen::SparseMatrix<double, Eigen::RowM
 PetscStateFactor::~PetscStateFactor() = default;
 
 bool PetscStateFactor::is_factorization() const { return impl_->factor != nullptr; }
-int PetscStateFactor::owned_begin() const { return impl_->row_begin; }
 
 void PetscStateFactor::check_converged() const {
     KSPConvergedReason local_reason = KSP_CONVERGED_ITERATING;

@@ -52,7 +52,6 @@ public:
     // Collective, distributed: this rank's rows of R in, its rows of X out (no gather). Every
     // rank passes the same number of columns.
     Eigen::MatrixXd solve_owned(const Eigen::MatrixXd& R, bool transposed) const;
-    int owned_begin() const;  // the first row this rank owns
 
     // A direct factorisation (preonly + Cholesky/LU), not an iterative solver.
     bool is_factorization() const;
