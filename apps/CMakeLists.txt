@@ -11,6 +11,7 @@ add_executable(madcones
   madcones/result_files.cpp
   madcones/component_run.cpp
   madcones/distributed_run.cpp
+  madcones/distributed_fields.cpp
   madcones/option_table.cpp
 )
 target_include_directories(madcones PRIVATE ${PROJECT_SOURCE_DIR})

@@ -14,6 +14,7 @@
 #include "control/petsc_state_factor.hpp"
 #include "control/distributed_layout.hpp"
 #include "control/graph_partition.hpp"
+#include "control/natural_order.hpp"
 #include "control/petsc_session.hpp"
 #include "fem/mesh_distribution.hpp"
 #include "io/read_mesh.hpp"
@@ -54,10 +55,12 @@ private:
     std::vector<int> counts_, displs_, input_;
 };
 
-// A per-vertex field of cones (0 elsewhere), in the whole mesh's numbering.
-fem::Vector cone_field(const std::vector<problems::Cone>& cones, int n) {
-    fem::Vector mu = fem::Vector::Zero(n);
-    for (const auto& c : cones) mu[c.vertex] = c.angle;
+// A per-vertex field of cones (0 elsewhere), in the whole mesh's numbering: at vertices
+// first .. first + count − 1 of it (by default all n).
+fem::Vector cone_field(const std::vector<problems::Cone>& cones, int count, int first = 0) {
+    fem::Vector mu = fem::Vector::Zero(count);
+    for (const auto& c : cones)
+        if (c.vertex >= first && c.vertex < first + count) mu[c.vertex - first] = c.angle;
     return mu;
 }
 
@@ -174,7 +177,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     }
 
     problems::DistributedConeResult result;
-    fem::Vector raw_u, raw_phi, raw_boundary_curvature, final_u;
+    fem::Vector raw_u, raw_phi, final_u;
     double rms_u = 0;
     {
         const int owned = d.owned;
@@ -182,7 +185,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         // owned entries, and L's rows at Dirichlet boundary vertices); the geometry itself
         // (local L, corner angles and cotangents, areas, topology) is freed before the solve.
         problems::DistributedConeProblem problem;
-        fem::Vector mass, geodesic;
+        fem::Vector mass, geodesic, curvature;
         std::vector<char> on_boundary(owned);
         Eigen::SparseMatrix<double, Eigen::RowMajor> L_boundary;
         {
@@ -201,6 +204,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
             }
             mass = geo.lumped_mass().head(owned);
             geodesic = geo.geodesic_curvature().head(owned);
+            curvature = geo.angle_defect().head(owned) + geodesic;  // the field "angle_defect" (Ω + k)
             for (int k = 0; k < owned; ++k) on_boundary[k] = top.is_boundary_vertex(k);
             if (problem.variant == "dirichlet") {
                 L_boundary = fem::owned_rows(geo.cotan_laplacian(), d);
@@ -236,11 +240,27 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
             for (int k = 0; k < owned; ++k)
                 if (on_boundary[k]) boundary_curvature[k] = geodesic[k] - Lu[k];
         }
+        const fem::Vector u_final = on_vertices(result.final_u);
+        const fem::Vector phi = on_vertices(result.solve.phi);
+
+        // 4. Every rank's rows of the results fields, in the file's vertex order.
+        const control::NaturalOrder order(control::DistributedLayout{d.offsets, d.rank},
+                                          std::vector<int>(d.input.begin(), d.input.begin() + owned));
+        problems::ConeFields optimum_rows, final_rows;
+        optimum_rows.u = order.to_blocks(u);
+        optimum_rows.log_scale = -optimum_rows.u;
+        optimum_rows.phi = order.to_blocks(phi);
+        optimum_rows.mu = cone_field(result.raw, order.count(), order.first());
+        optimum_rows.boundary_curvature = order.to_blocks(boundary_curvature);
+        final_rows.log_scale = -order.to_blocks(u_final);
+        final_rows.mu = cone_field(result.final_configuration(), order.count(), order.first());
+        out.fields = std::make_unique<DistributedFieldRows>(
+            order.first(), problems::result_fields(optimum_rows, final_rows, order.to_blocks(curvature)));
+
+        // Rank 0 gathers what the Gmsh views show besides the cones: u, φ and the final u.
         const VertexGather gather(d);
         raw_u = gather(u);
-        raw_phi = gather(on_vertices(result.solve.phi));
-        raw_boundary_curvature = gather(boundary_curvature);
-        const fem::Vector u_final = on_vertices(result.final_u);
+        raw_phi = gather(phi);
         final_u = gather(u_final);
         // RMS log scale factor of the final configuration (rms_log_scale.hpp), over the ranks.
         const fem::Vector& m = mass;
@@ -253,7 +273,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     out.converged = result.solve.converged;
     if (rank != 0) return out;
 
-    // 4. Rank 0: the component as solve_component leaves it, from the gathered fields.
+    // 5. Rank 0: the component as solve_component leaves it, from the gathered fields.
     const int n = mesh->num_vertices(), m = mesh->num_triangles();
     out.numbering = std::make_unique<io::VertexNumbering>(report, o.one_based ? 1 : 0);
     std::vector<int> vertex(n), triangle(m);
@@ -283,7 +303,6 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     r.raw.fields.log_scale = -raw_u;
     r.raw.fields.phi = raw_phi;
     r.raw.fields.mu = cone_field(result.raw, n);
-    r.raw.fields.boundary_curvature = raw_boundary_curvature;
     r.clusters = result.clusters;
     r.merged = configuration(result.merged, result.merged_energy);
     r.merged.fields.mu = cone_field(result.merged, n);

@@ -2,8 +2,10 @@
 // madcones on several MPI ranks with --solver pdap --backend petsc: the mesh read by rank 0
 // and partitioned (PT-Scotch), each rank holding its part of the mesh, its rows of the
 // problem and its entries of every vector, the cones solved and post-processed over the ranks
-// (problems/cones/distributed_cone_solver.hpp). Rank 0 then gathers the fields the results
-// files hold and writes them as a serial run would (doc/distributed.md).
+// (problems/cones/distributed_cone_solver.hpp). Rank 0 writes the results files as a serial
+// run would, except that every rank writes its own rows of the HDF5 file's fields through
+// MPI-IO (distributed_fields.hpp); rank 0 gathers only the three fields of the Gmsh views
+// (doc/distributed.md).
 //
 // What it does not do (yet) is refused with a one-line reason, and the run is then the
 // replicated one (every rank the whole problem, only the factorisation distributed): the
@@ -14,6 +16,7 @@
 #include <string>
 
 #include "apps/madcones/component_run.hpp"
+#include "apps/madcones/distributed_fields.hpp"
 #include "apps/madcones/run_options.hpp"
 
 namespace madcones::app {
@@ -27,8 +30,11 @@ struct DistributedRun {
     bool taken = false;  // false: the mesh is not one surface (`why`); run the replicated path
     std::string why;
     bool converged = false;  // every rank
+    // Every rank: its rows of the results fields, for the HDF5 file.
+    std::unique_ptr<DistributedFieldRows> fields;
     // Rank 0 only: the mesh as solved, its file numbering, and the solved component with the
-    // gathered fields (as solve_component leaves it), ready for the results files.
+    // fields the views need (as solve_component leaves it, without boundary_curvature), ready
+    // for the results files.
     fem::SurfaceMesh mesh;
     std::unique_ptr<io::VertexNumbering> numbering;
     std::unique_ptr<ComponentRun> run;

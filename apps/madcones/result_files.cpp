@@ -43,11 +43,14 @@ problems::Provenance provenance_of(const RunOptions& o) {
     return {kVersion, kGitHash, o.command_line, o.input, problems::file_hash_fnv1a64(o.input), now_iso8601()};
 }
 
-problems::ResultsFileContent content_of(const RunOptions& o, const ComponentRun& run, double total_seconds) {
+// `fields_by_ranks`: the fields are not on this process (ResultsFileContent).
+problems::ResultsFileContent content_of(const RunOptions& o, const ComponentRun& run, double total_seconds,
+                                        bool fields_by_ranks = false) {
     return {run.original, run.unit, run.scale, *run.topology,
-            run.geometry->angle_defect() + run.geometry->geodesic_curvature(), run.result(),
-            run_parameters(o, run.result()), provenance_of(o), total_seconds, run.budget_result(),
-            file_vertices(run.numbering, run.unit.num_vertices()), run.flattening ? &*run.flattening : nullptr};
+            fields_by_ranks ? fem::Vector() : fem::Vector(run.geometry->angle_defect() + run.geometry->geodesic_curvature()),
+            run.result(), run_parameters(o, run.result()), provenance_of(o), total_seconds, run.budget_result(),
+            file_vertices(run.numbering, run.unit.num_vertices()), run.flattening ? &*run.flattening : nullptr,
+            fields_by_ranks};
 }
 
 // One field over the solved mesh: each component's values on its vertices.
@@ -128,7 +131,9 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
         for (const auto& run : in.runs) content.components.push_back({content_of(o, *run, in.total_seconds), run->vertex, run->triangle});
         problems::write_component_results_h5(h5, content);
     } else {
-        problems::write_results_h5(h5, content_of(o, *in.runs.front(), in.total_seconds));
+        const bool by_ranks = static_cast<bool>(in.fill_fields_on_ranks);
+        problems::write_results_h5(h5, content_of(o, *in.runs.front(), in.total_seconds, by_ranks));
+        if (by_ranks) in.fill_fields_on_ranks(h5);
     }
     InterruptWatch::check();
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.mesh.num_vertices(),

@@ -414,13 +414,16 @@ Selection select_components(const RunOptions& o, const fem::SurfaceMesh& mesh, c
 }
 
 // The results files, the summary, the JSON document and the exit status of solved runs.
+// `fill_fields_on_ranks`: a distributed run's (ResultFilesInput).
 int finish(const RunOptions& o, const Selection& sel, const io::VertexNumbering& numbering,
-           const std::vector<std::unique_ptr<ComponentRun>>& runs, std::chrono::steady_clock::time_point t0) {
+           const std::vector<std::unique_ptr<ComponentRun>>& runs, std::chrono::steady_clock::time_point t0,
+           const std::function<void(const std::filesystem::path&)>& fill_fields_on_ranks = {}) {
     const size_t count = runs.size();
     std::vector<std::filesystem::path> files;
     if (!o.output_prefix.empty() && o.writes_files) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-        files = write_result_files(ResultFilesInput{o, sel.mesh, *sel.numbering, runs, so_far, sel.components_in_file});
+        files = write_result_files(
+            ResultFilesInput{o, sel.mesh, *sel.numbering, runs, so_far, sel.components_in_file, fill_fields_on_ranks});
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // With --json, stdout carries the JSON document alone (pipeable); the summary goes to
@@ -469,7 +472,10 @@ std::optional<int> run_distributed(const RunOptions& o, std::chrono::steady_cloc
     std::string why = distributed_unsupported(o);
     if (why.empty()) {
         DistributedRun d = solve_distributed(o);
-        if (d.taken && !d.run) return d.converged ? 0 : 3;  // ranks other than 0: rank 0 reports
+        if (d.taken && !d.run) {  // ranks other than 0: their rows of the fields, then rank 0 reports
+            d.fields->serve();
+            return d.converged ? 0 : 3;
+        }
         if (d.taken) {
             warn_unusable_cones(*d.run);
             Selection sel;
@@ -483,7 +489,9 @@ std::optional<int> run_distributed(const RunOptions& o, std::chrono::steady_cloc
                 std::fprintf(stderr, "madcones: note: the flattening is not distributed: madcones-flatten %s %s.cones.txt makes "
                                      "it serially\n", o.input.c_str(), o.output_prefix.empty() ? "PREFIX" : o.output_prefix.c_str());
             without_layout.flatten = false;
-            return finish(without_layout, sel, *sel.numbering, runs, t0);
+            // (if no results file is written, or writing fails, d.fields lets the other ranks go)
+            return finish(without_layout, sel, *sel.numbering, runs, t0,
+                          [&](const std::filesystem::path& h5) { d.fields->write_on_every_rank(h5); });
         }
         why = d.why;
     }

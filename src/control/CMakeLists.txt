@@ -15,7 +15,7 @@ add_library(control
   petsc_ksp_defaults.cpp
   petsc_state_factor.cpp
   graph_partition.cpp
-  distributed_layout.cpp
+  distributed_layout.cpp natural_order.cpp
   distributed_responses.cpp
   distributed_active_point.cpp
   semismooth_newton.cpp

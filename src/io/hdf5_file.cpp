@@ -113,7 +113,8 @@ constexpr unsigned kGzipLevel = 4;
 
 struct Hdf5File::Impl {
     std::filesystem::path path;       // as requested
-    std::filesystem::path temporary;  // create(): where the file is built; empty for reading
+    std::filesystem::path temporary;  // create(): where the file is built; empty otherwise
+    bool parallel_rows = false;       // open_parallel(): only write_rows may change it
     Handle file;
     int uncaught_at_creation = 0;
 
@@ -139,6 +140,13 @@ struct Hdf5File::Impl {
     }
 
     hid_t id() const { return file.get(); }
+
+    // Objects and attributes are created only in a file made by create(): a file opened for
+    // reading is not writable, and one opened for parallel row writes has its layout fixed.
+    void require_creatable(const std::string& what, const std::string& where) const {
+        if (parallel_rows) fail_plain("file is open for parallel row writes only, cannot " + what, where);
+        if (temporary.empty()) fail_plain("file is open read-only, cannot " + what, where);
+    }
 
     void check_no_nul(const std::string& value, const std::string& where) const {
         if (value.find('\0') != std::string::npos) fail_plain("string contains a NUL character", where);
@@ -203,23 +211,69 @@ struct Hdf5File::Impl {
         return dcpl;
     }
 
-    void write_numeric(const std::string& object, const void* data, std::size_t size,
-                       const std::vector<std::size_t>& shape, hid_t file_type, hid_t memory_type,
-                       std::size_t element_bytes) const {
-        const std::string p = normalize(object);
-        if (temporary.empty()) fail_plain("file is open read-only, cannot write dataset", p);
+    // A new dataset of `shape` (chunked and compressed as dataset_plist decides), unwritten.
+    Handle create_numeric(const std::string& p, const std::vector<std::size_t>& shape, hid_t file_type,
+                          std::size_t element_bytes) const {
+        require_creatable("write dataset", p);
         if (shape.empty() || shape.size() > 32) fail_plain("dataset rank must be 1 to 32", p);
-        if (product(shape) != size)
-            fail_plain(std::to_string(size) + " values do not fill shape " + shape_text(shape), p);
         const std::vector<hsize_t> dims(shape.begin(), shape.end());
         Handle space = check(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr), H5Sclose,
                              "cannot create dataspace", p);
         Handle lcpl = link_plist();
-        Handle dcpl = dataset_plist(dims, element_bytes, size);
-        Handle dset = check(H5Dcreate2(id(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT),
-                            H5Dclose, "cannot create dataset", p);
+        Handle dcpl = dataset_plist(dims, element_bytes, product(shape));
+        return check(H5Dcreate2(id(), p.c_str(), file_type, space.get(), lcpl.get(), dcpl.get(), H5P_DEFAULT), H5Dclose,
+                     "cannot create dataset", p);
+    }
+
+    void write_numeric(const std::string& object, const void* data, std::size_t size,
+                       const std::vector<std::size_t>& shape, hid_t file_type, hid_t memory_type,
+                       std::size_t element_bytes) const {
+        const std::string p = normalize(object);
+        require_creatable("write dataset", p);
+        if (product(shape) != size)
+            fail_plain(std::to_string(size) + " values do not fill shape " + shape_text(shape), p);
+        Handle dset = create_numeric(p, shape, file_type, element_bytes);
         if (size > 0)
             check(H5Dwrite(dset.get(), memory_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), "cannot write dataset", p);
+    }
+
+    // Collective (open_parallel): rows first_row .. first_row + count − 1 of a dataset, all its
+    // columns, from `data` (count × the row's values); count 0 takes part without writing.
+    void write_rows(const std::string& object, std::size_t first_row, const void* data, std::size_t size,
+                    hid_t memory_type, bool integer) const {
+        const std::string p = normalize(object);
+        if (!parallel_rows) fail_plain("write_rows needs a file opened by open_parallel", p);
+        Handle dset = open_dataset(p);
+        Handle type = check(H5Dget_type(dset.get()), H5Tclose, "cannot get datatype", p);
+        if ((H5Tget_class(type.get()) == H5T_INTEGER) != integer)
+            fail_plain(std::string("dataset does not hold ") + (integer ? "integers" : "floating-point values"), p);
+        const std::vector<std::size_t> shape = shape_of(dset.get(), p);
+        const std::size_t width = shape.empty() ? 1 : product(shape) / std::max<std::size_t>(shape[0], 1);
+        if (shape.empty() || size % std::max<std::size_t>(width, 1) != 0)
+            fail_plain(std::to_string(size) + " values are not whole rows of shape " + shape_text(shape), p);
+        const std::size_t count = width ? size / width : 0;
+        if (first_row + count > shape[0])
+            fail_plain("rows " + std::to_string(first_row) + " .. " + std::to_string(first_row + count) +
+                           " do not fit shape " + shape_text(shape), p);
+        Handle file_space = check(H5Dget_space(dset.get()), H5Sclose, "cannot get dataspace", p);
+        std::vector<hsize_t> start(shape.size(), 0), extent(shape.begin(), shape.end());
+        start[0] = first_row;
+        extent[0] = count;
+        const hsize_t memory_extent = size;
+        Handle memory_space = check(H5Screate_simple(1, &memory_extent, nullptr), H5Sclose, "cannot create dataspace", p);
+        if (count == 0) {
+            check(H5Sselect_none(file_space.get()), "cannot select", p);
+            check(H5Sselect_none(memory_space.get()), "cannot select", p);
+        } else {
+            check(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start.data(), nullptr, extent.data(), nullptr),
+                  "cannot select rows", p);
+        }
+        Handle transfer = check(H5Pcreate(H5P_DATASET_XFER), H5Pclose, "cannot create a property list");
+        // Collective: every rank takes part in each write, which HDF5 needs for the
+        // compressed (filtered) datasets and which lets MPI-IO merge the ranks' pieces.
+        check(H5Pset_dxpl_mpio(transfer.get(), H5FD_MPIO_COLLECTIVE), "cannot set collective transfer", p);
+        check(H5Dwrite(dset.get(), memory_type, memory_space.get(), file_space.get(), transfer.get(), data),
+              "cannot write rows", p);
     }
 
     std::vector<std::size_t> shape_of(hid_t dset, const std::string& p) const {
@@ -295,7 +349,7 @@ struct Hdf5File::Impl {
                          const std::vector<hsize_t>& dims, const void* data) const {
         const std::string p = normalize(object);
         const std::string where = p + " attribute '" + name + "'";
-        if (temporary.empty()) fail_plain("file is open read-only, cannot write", where);
+        require_creatable("write", where);
         if (name.empty()) fail_plain("attribute name is empty", p);
         Handle obj = open_object(p);
         const htri_t present = H5Aexists(obj.get(), name.c_str());
@@ -429,6 +483,19 @@ Hdf5File Hdf5File::open_read(const std::filesystem::path& path) {
     return Hdf5File(std::move(impl));
 }
 
+Hdf5File Hdf5File::open_parallel(const std::filesystem::path& path, MPI_Comm comm) {
+    silence_hdf5_errors();
+    auto impl = std::make_unique<Impl>();
+    impl->path = path;
+    impl->parallel_rows = true;
+    Handle access = impl->check(H5Pcreate(H5P_FILE_ACCESS), H5Pclose, "cannot create a property list");
+    impl->check(H5Pset_fapl_mpio(access.get(), comm, MPI_INFO_NULL), "cannot use the MPI-IO driver");
+    // Every rank must agree on the file's metadata: only rank 0 reads it, then broadcasts.
+    impl->check(H5Pset_all_coll_metadata_ops(access.get(), true), "cannot set collective metadata reads");
+    impl->file = impl->check(H5Fopen(path.c_str(), H5F_ACC_RDWR, access.get()), H5Fclose, "cannot open file");
+    return Hdf5File(std::move(impl));
+}
+
 void Hdf5File::close() {
     Impl& self = impl();
     const hid_t id = self.file.release();
@@ -464,7 +531,7 @@ const std::filesystem::path& Hdf5File::path() const {
 void Hdf5File::create_group(const std::string& path) {
     const Impl& self = impl();
     const std::string p = normalize(path);
-    if (self.temporary.empty()) self.fail_plain("file is open read-only, cannot create group", p);
+    self.require_creatable("create group", p);
     if (self.exists(p)) {
         if (self.type_of(p) != H5I_GROUP) self.fail_plain("cannot create group: a dataset has that name", p);
         return;
@@ -478,7 +545,7 @@ void Hdf5File::copy_from(const Hdf5File& source, const std::string& source_objec
     const Impl& self = impl();
     const Impl& from = source.impl();
     const std::string src = normalize(source_object), dst = normalize(destination);
-    if (self.temporary.empty()) self.fail_plain("file is open read-only, cannot copy into it", dst);
+    self.require_creatable("copy into it", dst);
     if (!from.exists(src)) from.fail_plain("no such object to copy", src);
     if (self.exists(dst)) self.fail_plain("cannot copy: the destination exists", dst);
     Handle lcpl = self.link_plist();
@@ -521,6 +588,20 @@ void Hdf5File::write_dataset(const std::string& path, std::span<const int> data,
                              const std::vector<std::size_t>& shape) {
     static_assert(sizeof(int) == 4);
     impl().write_numeric(path, data.data(), data.size(), shape, H5T_STD_I32LE, H5T_NATIVE_INT, sizeof(int));
+}
+
+void Hdf5File::reserve_dataset(const std::string& path, Hdf5Element element, const std::vector<std::size_t>& shape) {
+    const Impl& self = impl();
+    const bool integer = element == Hdf5Element::int32;
+    self.create_numeric(normalize(path), shape, integer ? H5T_STD_I32LE : H5T_IEEE_F64LE, integer ? sizeof(int) : sizeof(double));
+}
+
+void Hdf5File::write_rows(const std::string& path, std::size_t first_row, std::span<const double> rows) {
+    impl().write_rows(path, first_row, rows.data(), rows.size(), H5T_NATIVE_DOUBLE, false);
+}
+
+void Hdf5File::write_rows(const std::string& path, std::size_t first_row, std::span<const int> rows) {
+    impl().write_rows(path, first_row, rows.data(), rows.size(), H5T_NATIVE_INT, true);
 }
 
 std::vector<std::size_t> Hdf5File::dataset_shape(const std::string& path) const {
@@ -591,7 +672,7 @@ RowMatrixXi Hdf5File::read_matrix_int(const std::string& path) const {
 void Hdf5File::write_string(const std::string& path, const std::string& value) {
     const Impl& self = impl();
     const std::string p = normalize(path);
-    if (self.temporary.empty()) self.fail_plain("file is open read-only, cannot write dataset", p);
+    self.require_creatable("write dataset", p);
     self.check_no_nul(value, p);
     Handle type = self.vlen_string();
     Handle space = self.check(H5Screate(H5S_SCALAR), H5Sclose, "cannot create dataspace", p);
@@ -606,7 +687,7 @@ void Hdf5File::write_string(const std::string& path, const std::string& value) {
 void Hdf5File::write_strings(const std::string& path, const std::vector<std::string>& values) {
     const Impl& self = impl();
     const std::string p = normalize(path);
-    if (self.temporary.empty()) self.fail_plain("file is open read-only, cannot write dataset", p);
+    self.require_creatable("write dataset", p);
     std::vector<const char*> pointers;
     for (const std::string& v : values) {
         self.check_no_nul(v, p);
@@ -745,7 +826,7 @@ std::vector<double> Hdf5File::read_doubles_attribute(const std::string& object, 
 void Hdf5File::write_table(const std::string& path, const std::vector<Column>& columns) {
     const Impl& self = impl();
     const std::string p = normalize(path);
-    if (self.temporary.empty()) self.fail_plain("file is open read-only, cannot write table", p);
+    self.require_creatable("write table", p);
     if (columns.empty()) self.fail_plain("table has no columns", p);
     const auto length = [](const Column& c) { return std::visit([](const auto& v) { return v.size(); }, c.values); };
     const std::size_t rows = length(columns[0]);

@@ -8,6 +8,12 @@
 // "FILE: what failed (object path): HDF5's innermost reason". HDF5's own automatic
 // error printing is switched off process-wide on first use (H5Eset_auto2).
 // Not thread-safe (Debian's HDF5 is not built thread-safe).
+//
+// Parallel output (doc/distributed.md) is two steps: one process create()s the file and
+// reserve_dataset()s the large arrays; then every rank of a communicator open_parallel()s it
+// (HDF5's MPI-IO driver) and write_rows() its block of rows of each.
+#include <mpi.h>
+
 #include <concepts>
 #include <cstddef>
 #include <cstdint>
@@ -38,6 +44,8 @@ struct Column {
     std::variant<std::vector<double>, std::vector<int>> values;
 };
 
+enum class Hdf5Element { float64, int32 };
+
 class Hdf5File {
 public:
     // Writes a new file. It is built under a hidden temporary name in the same directory
@@ -47,6 +55,10 @@ public:
     static Hdf5File create(const std::filesystem::path& path);
     // Opens an existing file read-only.
     static Hdf5File open_read(const std::filesystem::path& path);
+    // Collective over `comm`: opens an existing file (complete, e.g. a create()d one after
+    // close()) with the MPI-IO driver, for write_rows() into datasets it already has. Nothing
+    // else can be created or written; close() (collective) moves nothing.
+    static Hdf5File open_parallel(const std::filesystem::path& path, MPI_Comm comm);
 
     Hdf5File(Hdf5File&&) noexcept;
     Hdf5File& operator=(Hdf5File&&) noexcept;
@@ -85,6 +97,15 @@ public:
     }
     template <class Derived>
     void write_dataset(const std::string& path, const Eigen::DenseBase<Derived>& value);
+
+    // A dataset of `shape` as write_dataset would make it (same chunks and compression), its
+    // values left to write_rows() from a parallel open; unwritten values read as 0.
+    void reserve_dataset(const std::string& path, Hdf5Element element, const std::vector<std::size_t>& shape);
+    // Collective over the open_parallel() communicator, every rank calling for the same
+    // datasets in the same order: writes rows first_row .. first_row + k − 1 (all columns)
+    // from `rows`, k whole rows; a rank with no rows passes an empty span.
+    void write_rows(const std::string& path, std::size_t first_row, std::span<const double> rows);
+    void write_rows(const std::string& path, std::size_t first_row, std::span<const int> rows);
 
     std::vector<std::size_t> dataset_shape(const std::string& path) const;
     bool is_compressed(const std::string& path) const;  // gzip filter present

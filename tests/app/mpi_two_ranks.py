@@ -4,7 +4,7 @@ partitioned, each rank its rows and entries, MUMPS over the two ranks) gives the
 solve's objective (to 1e-9 relative) and cones on cow, mushroom, lion-head, elephant and
 mushroom's free (Neumann) boundary, one
 JSON document and one copy of every message, a results file whose datasets equal the serial
-run's to 1e-9; what the distributed path does not cover (free cones, several components) says
+run's to 1e-9 and are stored alike (each rank writes its rows of the fields through MPI-IO); what the distributed path does not cover (free cones, several components) says
 so once and runs replicated, with the serial optimum; madcones-flatten reports and writes
 once; bad input and bad options exit non-zero with one error line and no files, never a hang.
 
@@ -81,6 +81,18 @@ with tempfile.TemporaryDirectory() as tmp:
                     x, y = np.asarray(x, float), np.asarray(y, float)
                     same = same and (x.size == 0 or np.abs(x - y).max() <= 1e-9 * max(1.0, np.abs(x).max()))
                 check(same, f"{name}: /{ds} differs between the serial and the 2-rank results file")
+                # Same storage too: the ranks' rows go into chunked, compressed datasets.
+                check((fs[ds].chunks is None) == (fp[ds].chunks is None) and fs[ds].compression == fp[ds].compression,
+                      f"{name}: /{ds} stored as {fp[ds].compression} on 2 ranks, {fs[ds].compression} serially")
+
+    # Without --output rank 0 writes no results file and tells the other ranks, which wait to
+    # write their rows of its fields, that there is none: the run ends on every rank.
+    try:
+        rc, out, err = run([os.path.join(meshes, "cow.off"), "--solver", "pdap", "--backend", "petsc", "--json", "-q"],
+                           ranks=2, timeout=120)
+        check(rc == 0 and json.loads(out)["files"] == [], f"no --output on 2 ranks: exit status {rc}: {err[-300:]}")
+    except subprocess.TimeoutExpired:
+        check(False, "no --output on 2 ranks: mpirun -n 2 hung")
 
     # Outside the distributed path's scope: one note, the replicated run, the serial optimum.
     two = os.path.join(tmp, "two-tetrahedra.off")

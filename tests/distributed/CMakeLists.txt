@@ -1,7 +1,8 @@
 # The mesh distributed over MPI ranks (fem/mesh_distribution, control/graph_partition):
 # serially and on two ranks, against the serial assembly on libcgal-demo meshes; and the
 # distributed active-point solver on those meshes' cone problems against the serial solver.
-add_executable(test_distributed test_mesh_distribution.cpp test_distributed_cones.cpp)
+# And io::Hdf5File's parallel row writes (HDF5 through MPI-IO).
+add_executable(test_distributed test_mesh_distribution.cpp test_distributed_cones.cpp test_parallel_hdf5.cpp test_natural_order.cpp)
 target_link_libraries(test_distributed PRIVATE problems fem io control petsc_test_main)
 target_compile_definitions(test_distributed PRIVATE MADCONES_CGAL_MESHES="${MADCONES_CGAL_MESHES}")
 

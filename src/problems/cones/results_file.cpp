@@ -3,6 +3,7 @@
 #include <cstdio>
 #include <fstream>
 #include <numbers>
+#include <stdexcept>
 
 #include "io/hdf5_file.hpp"
 #include "io/xdmf_writer.hpp"
@@ -33,9 +34,10 @@ constexpr NamedField kFields[] = {
 }  // namespace
 
 std::vector<ResultField> result_fields(const ResultsFileContent& c) {
-    const ConeFields& opt = c.result.raw.fields;
-    const ConeFields& fin = c.result.final_configuration().fields;
-    const fem::Vector& curvature = c.curvature;
+    return result_fields(c.result.raw.fields, c.result.final_configuration().fields, c.curvature);
+}
+
+std::vector<ResultField> result_fields(const ConeFields& opt, const ConeFields& fin, const fem::Vector& curvature) {
     const fem::Vector* values[] = {&opt.log_scale, &opt.u, &opt.mu, &opt.phi, &opt.boundary_curvature,
                                    &curvature, &fin.log_scale, &fin.mu};
     static_assert(std::size(values) == std::size(kFields));
@@ -143,10 +145,18 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     for (const auto& p : c.parameters)
         std::visit([&](const auto& v) { f.set_attribute("/parameters", p.name, v); }, p.value);
 
-    for (const auto& field : result_fields(c)) {
-        const std::string p = "/fields/" + field.name;
-        f.write_dataset(p, field.values);
-        f.set_attribute(p, "description", field.description);
+    if (c.fields_by_ranks) {
+        for (const auto& [name, description] : kFields) {
+            const std::string p = std::string("/fields/") + name;
+            f.reserve_dataset(p, io::Hdf5Element::float64, {static_cast<size_t>(c.original_mesh.num_vertices())});
+            f.set_attribute(p, "description", description);
+        }
+    } else {
+        for (const auto& field : result_fields(c)) {
+            const std::string p = "/fields/" + field.name;
+            f.write_dataset(p, field.values);
+            f.set_attribute(p, "description", field.description);
+        }
     }
 
     write_cone_table(f, "/cones/raw", r.raw.cones, "cones of the convex optimum (|mu| > cone_tolerance)", file_vertex);
@@ -216,6 +226,15 @@ void write_results_h5(const std::filesystem::path& path, const ResultsFileConten
     if (c.budget) write_budget_group(f, *c.budget);
     if (c.flattening) write_flattening_group(f, *c.flattening, c.topology);
     f.close();
+}
+
+void write_result_field_rows(io::Hdf5File& f, int first_row, const std::vector<ResultField>& block) {
+    if (block.size() != std::size(kFields)) throw std::logic_error("write_result_field_rows: not a block of result_fields()");
+    for (size_t k = 0; k < block.size(); ++k) {
+        if (block[k].name != kFields[k].name) throw std::logic_error("write_result_field_rows: fields out of order");
+        f.write_rows(std::string("/fields/") + kFields[k].name, static_cast<size_t>(first_row),
+                     std::span<const double>(block[k].values.data(), static_cast<size_t>(block[k].values.size())));
+    }
 }
 
 void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int n, int m, bool with_flattening) {

@@ -9,6 +9,10 @@
 
 #include "problems/cones/cone_solver.hpp"
 
+namespace madcones::io {
+class Hdf5File;
+}
+
 namespace madcones::problems {
 struct BudgetResult;
 struct Flattening;
@@ -47,9 +51,19 @@ struct ResultsFileContent {
     // column translate them to the file.
     std::vector<int> file_vertex = {};
     const Flattening* flattening = nullptr;  // the layout of the final cones: written as /flattening
+    // A distributed run: no process holds the fields of every vertex. /fields/* are reserved
+    // (one row per vertex) and every rank writes its rows afterwards with
+    // write_result_field_rows; the result's per-vertex fields and `curvature` are not read.
+    bool fields_by_ranks = false;
 };
 
 void write_results_h5(const std::filesystem::path& path, const ResultsFileContent& content);
+
+struct ResultField;
+// Collective over `parallel_file`'s communicator (io::Hdf5File::open_parallel of a file that
+// write_results_h5 wrote with fields_by_ranks): this rank's rows first_row .. of every field,
+// `block` being result_fields() of its rows.
+void write_result_field_rows(io::Hdf5File& parallel_file, int first_row, const std::vector<ResultField>& block);
 // `h5_name` is the results file's name as seen from the XDMF file's directory.
 // `with_flattening`: the file has /flattening's per-face distortions, shown as cell fields.
 void write_results_xdmf(const std::filesystem::path& path, const std::string& h5_name, int num_vertices,

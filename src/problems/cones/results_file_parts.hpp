@@ -15,8 +15,11 @@ struct ResultField {
     fem::Vector values;  // per vertex of the content's mesh
 };
 
-// The per-vertex fields of /fields (and of the XDMF file), in order.
+// The per-vertex fields of /fields (and of the XDMF file), in order: of a content, or of
+// any rows of the vertices (a distributed run's block: results_file.hpp).
 std::vector<ResultField> result_fields(const ResultsFileContent& content);
+std::vector<ResultField> result_fields(const ConeFields& optimum, const ConeFields& final_configuration,
+                                       const fem::Vector& curvature);
 
 // A cone table: vertex (of /mesh), angle, file_vertex[vertex] and, if given, component.
 void write_cone_table(io::Hdf5File& f, const std::string& path, const std::vector<Cone>& cones, const std::string& what,

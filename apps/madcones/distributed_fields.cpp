@@ -1,0 +1,66 @@
+#include "apps/madcones/distributed_fields.hpp"
+
+#include <petscsys.h>
+
+#include <cstdio>
+#include <exception>
+#include <string>
+
+#include "control/petsc_session.hpp"
+#include "io/hdf5_file.hpp"
+
+namespace madcones::app {
+
+namespace {
+
+// Rank 0's word: the staged file's path, or the empty string for "no file".
+std::string broadcast_word(std::string word) {
+    int length = static_cast<int>(word.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+    word.resize(static_cast<size_t>(length));
+    MPI_Bcast(word.data(), length, MPI_CHAR, 0, PETSC_COMM_WORLD);
+    return word;
+}
+
+}  // namespace
+
+DistributedFieldRows::DistributedFieldRows(int first_row, std::vector<problems::ResultField> block)
+    : first_row_(first_row), block_(std::move(block)) {}
+
+DistributedFieldRows::~DistributedFieldRows() {
+    if (control::PetscSession::rank() == 0 && !word_sent_) release();
+}
+
+void DistributedFieldRows::release() {
+    if (word_sent_) return;
+    word_sent_ = true;
+    broadcast_word({});
+}
+
+void DistributedFieldRows::write_on_every_rank(const std::filesystem::path& h5) {
+    word_sent_ = true;
+    write_rows(broadcast_word(h5.string()));
+}
+
+void DistributedFieldRows::serve() {
+    word_sent_ = true;
+    const std::string h5 = broadcast_word({});
+    if (!h5.empty()) write_rows(h5);
+}
+
+void DistributedFieldRows::write_rows(const std::filesystem::path& h5) const {
+    // The writes are collective: a rank that failed alone would leave the others inside
+    // HDF5's collective calls, so a failure stops every rank (the staged file goes with it).
+    try {
+        auto f = io::Hdf5File::open_parallel(h5, PETSC_COMM_WORLD);
+        problems::write_result_field_rows(f, first_row_, block_);
+        f.close();
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "madcones: error: %s (on rank %d, writing its rows of the results fields: stopping every rank)\n",
+                     e.what(), control::PetscSession::rank());
+        std::fflush(stderr);
+        MPI_Abort(PETSC_COMM_WORLD, 1);
+    }
+}
+
+}  // namespace madcones::app
