@@ -39,7 +39,8 @@ void DistributedFieldRows::release() {
 
 void DistributedFieldRows::write_on_every_rank(const std::filesystem::path& h5) {
     word_sent_ = true;
-    write_rows(broadcast_word(h5.string()));
+    // Absolute, so that it names the same file whatever directory each rank was started in.
+    write_rows(broadcast_word(std::filesystem::absolute(h5).string()));
 }
 
 void DistributedFieldRows::serve() {
