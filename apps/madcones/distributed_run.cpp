@@ -279,7 +279,6 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     std::vector<int> vertex(n), triangle(m);
     std::iota(vertex.begin(), vertex.end(), 0);
     std::iota(triangle.begin(), triangle.end(), 0);
-    out.mesh = *mesh;
     out.run = std::make_unique<ComponentRun>(std::move(*mesh), *out.numbering, std::move(vertex), std::move(triangle));
     mesh.reset();
     problems::ConeResult& r = out.run->direct;

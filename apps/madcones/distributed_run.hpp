@@ -32,10 +32,9 @@ struct DistributedRun {
     bool converged = false;  // every rank
     // Every rank: its rows of the results fields, for the HDF5 file.
     std::unique_ptr<DistributedFieldRows> fields;
-    // Rank 0 only: the mesh as solved, its file numbering, and the solved component with the
-    // fields the views need (as solve_component leaves it, without boundary_curvature), ready
-    // for the results files.
-    fem::SurfaceMesh mesh;
+    // Rank 0 only: the mesh's file numbering, and the solved component (holding the mesh as
+    // read) with the fields the views need (as solve_component leaves it, without
+    // boundary_curvature), ready for the results files.
     std::unique_ptr<io::VertexNumbering> numbering;
     std::unique_ptr<ComponentRun> run;
 };

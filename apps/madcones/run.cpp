@@ -28,11 +28,17 @@ const double pi = std::numbers::pi;
 
 // The components a run solves (select_components).
 struct Selection {
-    fem::SurfaceMesh mesh;                            // all kept components, positions as read
+    // All kept components, positions as read. Emptied once a single kept component has its
+    // ComponentRun, which then holds the same mesh (solved_mesh): a large mesh is not kept twice.
+    fem::SurfaceMesh mesh;
     std::unique_ptr<io::VertexNumbering> numbering;   // file indices of its vertices
     std::vector<fem::MeshComponent> parts;            // the kept components, largest first, within mesh
     int components_in_file = 0;
     std::string dropped_note;                         // for the summary's mesh line
+
+    const fem::SurfaceMesh& solved_mesh(const std::vector<std::unique_ptr<ComponentRun>>& runs) const {
+        return runs.size() == 1 ? runs.front()->original : mesh;
+    }
 };
 
 
@@ -354,12 +360,12 @@ bool nothing_to_optimise(const RunOptions& o, const fem::SurfaceMesh& piece) {
 
 // Which components are solved: all, the largest (--largest-component), or those of at least
 // --min-component-faces triangles; never the ones with nothing to optimise.
-Selection select_components(const RunOptions& o, const fem::SurfaceMesh& mesh, const io::VertexNumbering& numbering) {
+Selection select_components(const RunOptions& o, fem::SurfaceMesh mesh, const io::VertexNumbering& numbering) {
     Selection sel;
     std::vector<fem::MeshComponent> parts = fem::split_components(mesh);
     sel.components_in_file = static_cast<int>(parts.size());
     if (parts.size() == 1) {
-        sel.mesh = mesh;
+        sel.mesh = std::move(mesh);
         sel.numbering = std::make_unique<io::VertexNumbering>(numbering);
         sel.parts = std::move(parts);
         return sel;
@@ -406,7 +412,7 @@ Selection select_components(const RunOptions& o, const fem::SurfaceMesh& mesh, c
         sel.numbering = std::make_unique<io::VertexNumbering>(numbering.restricted(sub.vertex));
         kept = fem::split_components(sel.mesh);  // renumbered within the kept mesh
     } else {
-        sel.mesh = mesh;
+        sel.mesh = std::move(mesh);
         sel.numbering = std::make_unique<io::VertexNumbering>(numbering);
     }
     sel.parts = std::move(kept);
@@ -423,7 +429,7 @@ int finish(const RunOptions& o, const Selection& sel, const io::VertexNumbering&
     if (!o.output_prefix.empty() && o.writes_files) {
         const double so_far = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         files = write_result_files(
-            ResultFilesInput{o, sel.mesh, *sel.numbering, runs, so_far, sel.components_in_file, fill_fields_on_ranks});
+            ResultFilesInput{o, sel.solved_mesh(runs), *sel.numbering, runs, so_far, sel.components_in_file, fill_fields_on_ranks});
     }
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     // With --json, stdout carries the JSON document alone (pipeable); the summary goes to
@@ -478,8 +484,7 @@ std::optional<int> run_distributed(const RunOptions& o, std::chrono::steady_cloc
         }
         if (d.taken) {
             warn_unusable_cones(*d.run);
-            Selection sel;
-            sel.mesh = std::move(d.mesh);
+            Selection sel;  // its mesh is the run's (solved_mesh)
             sel.numbering = std::move(d.numbering);
             sel.components_in_file = 1;
             std::vector<std::unique_ptr<ComponentRun>> runs;
@@ -515,13 +520,13 @@ int run(const RunOptions& o) {
     io::MeshReadReport report;
     io::MeshReadOptions read_options;
     read_options.several_components = true;  // each is solved on its own (doc/components.md)
-    const fem::SurfaceMesh mesh = io::read_mesh(o.input, &report, read_options);
+    fem::SurfaceMesh mesh = io::read_mesh(o.input, &report, read_options);
     for (const auto& w : report.warnings) std::cerr << "madcones: warning: " << w << "\n";
     if (o.multires && o.solver == "pdap")
         std::cerr << "madcones: warning: --multires only adds time with --solver pdap (the same optimum, reached without a "
                      "continuation to warm-start; doc/multires.md)\n";
     const io::VertexNumbering numbering(report, o.one_based ? 1 : 0);
-    Selection sel = select_components(o, mesh, numbering);
+    Selection sel = select_components(o, std::move(mesh), numbering);
 
     std::vector<std::unique_ptr<ComponentRun>> runs;
     const size_t count = sel.parts.size();
@@ -532,6 +537,7 @@ int run(const RunOptions& o) {
         io::VertexNumbering part_numbering = count == 1 ? *sel.numbering : sel.numbering->restricted(part.vertex);
         runs.push_back(std::make_unique<ComponentRun>(std::move(part.mesh), std::move(part_numbering), std::move(part.vertex),
                                                       std::move(part.triangle)));
+        if (count == 1) sel.mesh = fem::SurfaceMesh();  // the run holds it now (Selection::solved_mesh)
         solve_component(*runs.back(), o, numbering, label);
         warn_unusable_cones(*runs.back());
         if (o.flatten) {
