@@ -115,8 +115,16 @@ int main(int argc, char** argv) {
             t = bench::Clock::now();
             const control::DistributedLayout layout{d.offsets, d.rank};
             const control::NaturalOrder order(layout, std::vector<int>(d.input.begin(), d.input.begin() + d.owned));
+            // The solve's vectors are per control; a vertex without one (a Dirichlet boundary) gets 0.
+            auto on_vertices = [&](const fem::Vector& per_control) {
+                fem::Vector v = fem::Vector::Zero(d.owned);
+                for (size_t c = 0; c < problem.vertex_of_control.size(); ++c)
+                    v[problem.vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
+                return v;
+            };
             const std::vector<std::pair<const char*, fem::Vector>> fields = {
-                {"u", r.u}, {"phi", r.phi}, {"mu", r.mu}, {"angle_defect", geo.angle_defect().head(d.owned)}};
+                {"u", on_vertices(r.u)}, {"phi", on_vertices(r.phi)}, {"mu", on_vertices(r.mu)},
+                {"angle_defect", geo.angle_defect().head(d.owned)}};
             const auto file = std::filesystem::absolute(write_dir / (".bench_distribution-" + std::to_string(::getpid()) + ".h5"));
             std::string name = file.string();  // rank 0's
             int length = static_cast<int>(name.size());

@@ -254,9 +254,6 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         optimum_rows.boundary_curvature = order.to_blocks(boundary_curvature);
         final_rows.log_scale = -order.to_blocks(u_final);
         final_rows.mu = cone_field(result.final_configuration(), order.count(), order.first());
-        out.fields = std::make_unique<DistributedFieldRows>(
-            order.first(), problems::result_fields(optimum_rows, final_rows, order.to_blocks(curvature)));
-
         // Rank 0 gathers what the Gmsh views show besides the cones: u, φ and the final u.
         const VertexGather gather(d);
         raw_u = gather(u);
@@ -269,6 +266,10 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         const double mean = problem.control.kernel ? vertices.sum(m.dot(u_final)) / area : 0.0;
         const fem::Vector centred = u_final.array() - mean;
         rms_u = std::sqrt(vertices.sum(m.dot(centred.cwiseProduct(centred))) / area);
+        // Last: from here on rank 0 owes the others one word (distributed_fields.hpp), which an
+        // exception on rank 0 alone must not send while they wait in another collective.
+        out.fields = std::make_unique<DistributedFieldRows>(
+            order.first(), problems::result_fields(optimum_rows, final_rows, order.to_blocks(curvature)));
     }  // the factorisation, the local mesh's geometry and the problem are freed here
     out.converged = result.solve.converged;
     if (rank != 0) return out;

@@ -4,6 +4,8 @@
 
 #include <algorithm>
 #include <numeric>
+#include <stdexcept>
+#include <string>
 
 #include "control/petsc_session.hpp"
 
@@ -48,6 +50,9 @@ NaturalOrder::~NaturalOrder() = default;
 Vector NaturalOrder::to_blocks(const Vector& owned_values) const {
     PetscInt owned = 0;
     MADCONES_PETSC_CHECK(VecGetLocalSize(impl_->owned, &owned));
+    if (owned_values.size() != owned)
+        throw std::logic_error("NaturalOrder::to_blocks: " + std::to_string(owned_values.size()) + " values for " +
+                               std::to_string(owned) + " owned entries");
     double* a = nullptr;
     MADCONES_PETSC_CHECK(VecGetArray(impl_->owned, &a));
     std::copy(owned_values.data(), owned_values.data() + owned, a);

@@ -23,7 +23,8 @@ public:
 
     int first() const { return first_; }  // this rank's block of the application order
     int count() const { return count_; }
-    // Collective: this rank's block of the application order, from its owned entries.
+    // Collective: this rank's block of the application order, from its owned entries (one
+    // per owned index; std::logic_error otherwise).
     Vector to_blocks(const Vector& owned_values) const;
 
 private:

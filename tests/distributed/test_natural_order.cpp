@@ -37,4 +37,6 @@ TEST_CASE("a distributed vector reaches even blocks of the input order", "[distr
     // A second vector through the same scatter.
     const fem::Vector twice = order.to_blocks(2 * owned);
     CHECK(twice == 2 * block);
+    // A vector of another length is refused (on every rank here, before any message).
+    CHECK_THROWS_AS(order.to_blocks(fem::Vector::Zero(d.owned + 1)), std::logic_error);
 }

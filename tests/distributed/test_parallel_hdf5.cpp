@@ -55,6 +55,7 @@ TEST_CASE("every rank writes its rows of reserved datasets through MPI-IO", "[di
         f.reserve_dataset("/fields/a", io::Hdf5Element::float64, {static_cast<size_t>(n)});
         f.reserve_dataset("/mesh/triangles", io::Hdf5Element::int32, {static_cast<size_t>(m), 3});
         f.reserve_dataset("/small", io::Hdf5Element::float64, {4});
+        f.reserve_dataset("/one_rank", io::Hdf5Element::float64, {100});  // compressed, rank 0's rows only
         f.set_attribute("/fields/a", "description", "written by every rank");
         f.close();
     }
@@ -70,9 +71,12 @@ TEST_CASE("every rank writes its rows of reserved datasets through MPI-IO", "[di
         for (int k = 0; k < count_t; ++k)
             for (int c = 0; c < 3; ++c) t[3 * k + c] = 3 * (first_t + k) + c;
         f.write_rows("/mesh/triangles", first_t, t);
-        // Rank 0 alone writes the small one; the others take part with no rows.
+        // Rank 0 alone writes the small one and a compressed one; the others take part with no rows.
         const std::vector<double> small = {1, 2, 3, 4};
         f.write_rows("/small", 0, world_rank() == 0 ? std::span<const double>(small) : std::span<const double>());
+        std::vector<double> hundred(100);
+        std::iota(hundred.begin(), hundred.end(), 1.0);
+        f.write_rows("/one_rank", 0, world_rank() == 0 ? std::span<const double>(hundred) : std::span<const double>());
         // Nothing but rows can be written into a parallel open; every rank is refused alike.
         CHECK_THROWS_WITH(f.write_dataset("/other", std::vector<double>{1.0}),
                           Catch::Contains("parallel row writes only"));
@@ -102,6 +106,9 @@ TEST_CASE("every rank writes its rows of reserved datasets through MPI-IO", "[di
         const Eigen::VectorXd small = f.read_vector("/small");
         CHECK(small == Eigen::Vector4d(1, 2, 3, 4));
         CHECK_FALSE(f.is_compressed("/small"));
+        const Eigen::VectorXd hundred = f.read_vector("/one_rank");
+        CHECK(hundred == Eigen::VectorXd::LinSpaced(100, 1.0, 100.0));
+        CHECK(f.is_compressed("/one_rank"));
     }
     MPI_Barrier(MPI_COMM_WORLD);
     if (world_rank() == 0) std::filesystem::remove_all(dir);
