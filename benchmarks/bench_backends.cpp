@@ -82,8 +82,6 @@ std::vector<fs::path> cgal_dirs() {
     return d;
 }
 
-fs::path shared_meshes() { return fs::path(MADCONES_SOURCE_DIR) / "../shared/meshes"; }
-
 std::vector<fs::path> default_meshes() {
     std::vector<fs::path> out;
     for (const char* name : {"cow.off", "homer.off", "lion-head.off"}) {
@@ -101,13 +99,6 @@ std::vector<fs::path> default_meshes() {
             continue;
         }
         out.push_back(found);
-    }
-    for (const char* name : {"armadillo.obj", "nefertiti.obj"}) {
-        const fs::path p = shared_meshes() / name;
-        if (fs::exists(p))
-            out.push_back(p);
-        else
-            std::printf("note: %s not found (skipped)\n", p.c_str());
     }
     return out;
 }
