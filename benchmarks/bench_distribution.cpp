@@ -126,11 +126,7 @@ int main(int argc, char** argv) {
                 {"u", on_vertices(r.u)}, {"phi", on_vertices(r.phi)}, {"mu", on_vertices(r.mu)},
                 {"angle_defect", geo.angle_defect().head(d.owned)}};
             const auto file = std::filesystem::absolute(write_dir / (".bench_distribution-" + std::to_string(::getpid()) + ".h5"));
-            std::string name = file.string();  // rank 0's
-            int length = static_cast<int>(name.size());
-            MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
-            name.resize(length);
-            MPI_Bcast(name.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+            const std::string name = control::DistributedLayout::broadcast(file.string());  // rank 0's
             if (rank == 0) {
                 auto h5 = io::Hdf5File::create(name);
                 for (const auto& [field, values] : fields)

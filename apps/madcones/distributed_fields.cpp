@@ -8,23 +8,11 @@
 #include <system_error>
 #include <string>
 
+#include "control/distributed_layout.hpp"
 #include "control/petsc_session.hpp"
 #include "io/hdf5_file.hpp"
 
 namespace madcones::app {
-
-namespace {
-
-// Rank 0's word: the staged file's path, or the empty string for "no file".
-std::string broadcast_word(std::string word) {
-    int length = static_cast<int>(word.size());
-    MPI_Bcast(&length, 1, MPI_INT, 0, PETSC_COMM_WORLD);
-    word.resize(static_cast<size_t>(length));
-    MPI_Bcast(word.data(), length, MPI_CHAR, 0, PETSC_COMM_WORLD);
-    return word;
-}
-
-}  // namespace
 
 DistributedFieldRows::DistributedFieldRows(int first_row, std::vector<problems::ResultField> block)
     : first_row_(first_row), block_(std::move(block)) {}
@@ -36,7 +24,7 @@ DistributedFieldRows::~DistributedFieldRows() {
 void DistributedFieldRows::release() {
     if (word_sent_) return;
     word_sent_ = true;
-    broadcast_word({});
+    control::DistributedLayout::broadcast({});
 }
 
 void DistributedFieldRows::write_on_every_rank(const std::filesystem::path& h5) {
@@ -44,12 +32,12 @@ void DistributedFieldRows::write_on_every_rank(const std::filesystem::path& h5) 
     // (Made before the word counts as sent: if this throws, the destructor still sends one.)
     std::string word = std::filesystem::absolute(h5).string();
     word_sent_ = true;
-    write_rows(broadcast_word(std::move(word)));
+    write_rows(control::DistributedLayout::broadcast(std::move(word)));
 }
 
 void DistributedFieldRows::serve() {
     word_sent_ = true;
-    const std::string h5 = broadcast_word({});
+    const std::string h5 = control::DistributedLayout::broadcast({});
     if (!h5.empty()) write_rows(h5);
 }
 

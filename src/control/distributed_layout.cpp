@@ -82,6 +82,14 @@ std::vector<T> all_gather_of(const std::vector<T>& mine, MPI_Datatype type) {
 std::vector<int> DistributedLayout::all_gather(const std::vector<int>& mine) { return all_gather_of(mine, MPI_INT); }
 std::vector<double> DistributedLayout::all_gather(const std::vector<double>& mine) { return all_gather_of(mine, MPI_DOUBLE); }
 
+std::string DistributedLayout::broadcast(std::string value) {
+    int length = static_cast<int>(value.size());
+    MPI_Bcast(&length, 1, MPI_INT, 0, PETSC_COMM_WORLD);
+    value.resize(static_cast<size_t>(length));
+    MPI_Bcast(value.data(), length, MPI_CHAR, 0, PETSC_COMM_WORLD);
+    return value;
+}
+
 struct GhostValues::Impl {
     Vec vector = nullptr;
     ~Impl() {

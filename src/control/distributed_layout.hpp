@@ -4,6 +4,7 @@
 // holds only their entries of every vector; reductions and the ghost values a rank's rows of
 // A reference are the only communication besides the state operator's solves.
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "control/linear_algebra.hpp"
@@ -37,6 +38,8 @@ struct DistributedLayout {
     // Every rank's `mine` concatenated in rank order, on every rank (collective).
     static std::vector<int> all_gather(const std::vector<int>& mine);
     static std::vector<double> all_gather(const std::vector<double>& mine);
+    // Rank 0's `value`, on every rank (collective; the others' argument is ignored).
+    static std::string broadcast(std::string value);
 };
 
 // This rank's rows of a distributed matrix A with the values of a distributed vector at the

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "distributed_fixtures.hpp"
+#include "control/distributed_layout.hpp"
 #include "io/hdf5_file.hpp"
 
 using namespace madcones;
@@ -28,11 +29,7 @@ std::filesystem::path shared_directory(const std::string& name) {
         std::filesystem::create_directories(dir);
         path = dir.string();
     }
-    int length = static_cast<int>(path.size());
-    MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
-    path.resize(length);
-    MPI_Bcast(path.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
-    return path;
+    return control::DistributedLayout::broadcast(path);
 }
 
 // Rows first .. first + count − 1 of `rows` rows split evenly over the ranks.
