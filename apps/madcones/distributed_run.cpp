@@ -176,6 +176,9 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
             PETSC_COMM_WORLD);
     }
 
+    // Whether rank 0 writes PREFIX.msh, the only output that needs fields of every vertex
+    // (the same on every rank: it decides collective gathers; writes_files is rank 0's alone).
+    const bool views = o.msh && !o.output_prefix.empty();
     problems::DistributedConeResult result;
     fem::Vector raw_u, raw_phi, final_u;
     double rms_u = 0;
@@ -254,11 +257,14 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         optimum_rows.boundary_curvature = order.to_blocks(boundary_curvature);
         final_rows.log_scale = -order.to_blocks(u_final);
         final_rows.mu = cone_field(result.final_configuration(), order.count(), order.first());
-        // Rank 0 gathers what the Gmsh views show besides the cones: u, φ and the final u.
-        const VertexGather gather(d);
-        raw_u = gather(u);
-        raw_phi = gather(phi);
-        final_u = gather(u_final);
+        // Rank 0 gathers what the Gmsh views show besides the cones (u, φ and the final u),
+        // unless there are none (--no-msh, or no files).
+        if (views) {
+            const VertexGather gather(d);
+            raw_u = gather(u);
+            raw_phi = gather(phi);
+            final_u = gather(u_final);
+        }
         // RMS log scale factor of the final configuration (rms_log_scale.hpp), over the ranks.
         const fem::Vector& m = mass;
         const control::DistributedLayout vertices{d.offsets, d.rank};
@@ -302,17 +308,18 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
     r.raw.fields.u = raw_u;
     r.raw.fields.log_scale = -raw_u;
     r.raw.fields.phi = raw_phi;
-    r.raw.fields.mu = cone_field(result.raw, n);
+    const int view_size = views ? n : 0;  // the per-vertex fields are the views' alone
+    r.raw.fields.mu = cone_field(result.raw, view_size);
     r.clusters = result.clusters;
     r.merged = configuration(result.merged, result.merged_energy);
-    r.merged.fields.mu = cone_field(result.merged, n);
+    r.merged.fields.mu = cone_field(result.merged, view_size);
     r.reoptimization_note = result.reoptimization_note;
     r.reoptimization_linear_solves = result.reoptimization_rhs_solves;
     problems::ConeConfiguration& fin = result.reoptimized ? r.reoptimized.emplace(configuration(result.final_cones, result.final_energy))
                                                           : r.merged;
     fin.fields.u = final_u;
     fin.fields.log_scale = -final_u;
-    fin.fields.mu = cone_field(fin.cones, n);
+    fin.fields.mu = cone_field(fin.cones, view_size);
     out.run->distributed_rms_u = rms_u;
     return out;
 }

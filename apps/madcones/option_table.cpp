@@ -96,6 +96,8 @@ std::vector<OptionSpec> make_table() {
         {"--no-flatten", "do not flatten the mesh with the final cones (no PREFIX.uv.obj, no uv_* keys)", &O::flatten,
          "flatten", K::clear_flag},
         {"--no-pictures", "do not render PNG pictures with --output", &O::pictures, "pictures", K::clear_flag},
+        {"--no-msh", "do not write PREFIX.msh, the Gmsh views (PREFIX.xdmf shows the same fields in ParaView)", &O::msh, "msh",
+         K::clear_flag},
         {"--json", "stdout is one JSON document (the summary goes to stderr, or nowhere with --quiet)", &O::json, "", K::flag},
         {"-q,--quiet", "no progress output on stderr", &O::quiet, "", K::flag},
     };

@@ -138,28 +138,30 @@ std::vector<std::filesystem::path> write_result_files(const ResultFilesInput& in
     InterruptWatch::check();
     problems::write_results_xdmf(out.stage(prefix + ".xdmf"), h5_final.filename().string(), in.mesh.num_vertices(),
                                  in.mesh.num_triangles(), all_flattened);
-    using R = problems::ConeResult;
-    std::vector<io::NodeView> views = {
-        {"log scale factor", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.log_scale; })},
-        {"cone measure mu", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.mu; })},
-        {"pre-dual phi", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.phi; })},
-        {"final log scale factor",
-         combined(in, [](const R& r) -> const fem::Vector& { return r.final_configuration().fields.log_scale; })}};
-    if (all_flattened) {
-        // Per triangle, each component's own; ±1e30 for the infinite values of a degenerate UV
-        // triangle, which Gmsh's text format would not read back.
-        for (const auto& [name, pick] : {std::pair{"uv log area distortion", &problems::Flattening::log_area},
-                                         std::pair{"uv conformal distortion", &problems::Flattening::conformal}}) {
-            fem::Vector whole = fem::Vector::Zero(in.mesh.num_triangles());
-            for (const auto& run : in.runs) {
-                const fem::Vector& values = (*run->flattening).*pick;
-                for (size_t t = 0; t < run->triangle.size(); ++t)
-                    whole[run->triangle[t]] = std::clamp(values[static_cast<Eigen::Index>(t)], -1e30, 1e30);
+    if (o.msh) {  // (a distributed run gathers these fields to rank 0 for it alone)
+        using R = problems::ConeResult;
+        std::vector<io::NodeView> views = {
+            {"log scale factor", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.log_scale; })},
+            {"cone measure mu", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.mu; })},
+            {"pre-dual phi", combined(in, [](const R& r) -> const fem::Vector& { return r.raw.fields.phi; })},
+            {"final log scale factor",
+             combined(in, [](const R& r) -> const fem::Vector& { return r.final_configuration().fields.log_scale; })}};
+        if (all_flattened) {
+            // Per triangle, each component's own; ±1e30 for the infinite values of a degenerate UV
+            // triangle, which Gmsh's text format would not read back.
+            for (const auto& [name, pick] : {std::pair{"uv log area distortion", &problems::Flattening::log_area},
+                                             std::pair{"uv conformal distortion", &problems::Flattening::conformal}}) {
+                fem::Vector whole = fem::Vector::Zero(in.mesh.num_triangles());
+                for (const auto& run : in.runs) {
+                    const fem::Vector& values = (*run->flattening).*pick;
+                    for (size_t t = 0; t < run->triangle.size(); ++t)
+                        whole[run->triangle[t]] = std::clamp(values[static_cast<Eigen::Index>(t)], -1e30, 1e30);
+                }
+                views.push_back({name, whole, true});
             }
-            views.push_back({name, whole, true});
         }
+        io::write_msh_with_views(out.stage(prefix + ".msh"), in.mesh, views);
     }
-    io::write_msh_with_views(out.stage(prefix + ".msh"), in.mesh, views);
     const auto& first = in.runs.front()->result();
     std::string variants;
     for (const auto& run : in.runs)

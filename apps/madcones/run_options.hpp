@@ -58,6 +58,7 @@ struct RunOptions {
     bool json = false;
     bool quiet = false;
     bool pictures = true;
+    bool msh = true;  // PREFIX.msh, the Gmsh views (--no-msh)
     bool flatten = true;  // the UV layout of the final cones (doc/flattening.md)
     // Meshes of several connected components (doc/components.md): each is solved on its own.
     bool largest_component = false;  // keep only the largest (by triangles)

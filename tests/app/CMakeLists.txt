@@ -1,7 +1,8 @@
 # End-to-end tests of the command-line apps (run as subprocesses).
 add_executable(test_app test_cli.cpp test_cli_indices.cpp test_budget_cli.cpp test_components_cli.cpp test_flatten_cli.cpp)
 # OpenMesh: the flattening's OBJ is read back by a library that is not ours.
-target_link_libraries(test_app PRIVATE test_main OpenMeshCore)
+# io: a test reads results files back with io::Hdf5File.
+target_link_libraries(test_app PRIVATE test_main OpenMeshCore io)
 # madcones-study too: the doc tests below run it (and madcones-render / madcones-study-plot,
 # scripts that configure puts beside the executables).
 add_dependencies(test_app madcones madcones-inspect madcones-study madcones-flatten)

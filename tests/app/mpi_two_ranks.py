@@ -6,7 +6,7 @@ mushroom's free (Neumann) boundary, one
 JSON document and one copy of every message, a results file whose datasets equal the serial
 run's to 1e-9 and are stored alike (each rank writes its rows of the fields through MPI-IO); what the distributed path does not cover (free cones, several components) says
 so once and runs replicated, with the serial optimum; madcones-flatten reports and writes
-once; bad input and bad options exit non-zero with one error line and no files, never a hang.
+once; --no-msh writes the same fields without the .msh; bad input and bad options exit non-zero with one error line and no files, never a hang.
 
 Usage: mpi_two_ranks.py MPIEXEC MADCONES CGAL_MESH_DIR"""
 import json
@@ -93,6 +93,18 @@ with tempfile.TemporaryDirectory() as tmp:
         check(rc == 0 and json.loads(out)["files"] == [], f"no --output on 2 ranks: exit status {rc}: {err[-300:]}")
     except subprocess.TimeoutExpired:
         check(False, "no --output on 2 ranks: mpirun -n 2 hung")
+
+    # --no-msh: rank 0 gathers no field (there are no Gmsh views), the ranks still write theirs.
+    rc, out, err = run([os.path.join(meshes, "cow.off"), "--solver", "pdap", "--backend", "petsc", "--json", "-q",
+                        "--no-msh", "--no-pictures", "--output", f"{tmp}/nm/cow"], ranks=2)
+    check(rc == 0, f"--no-msh on 2 ranks: exit status {rc}: {err[-300:]}")
+    if rc == 0:
+        check(sorted(os.listdir(f"{tmp}/nm")) == ["cow.cones.txt", "cow.h5", "cow.xdmf"], f"--no-msh wrote {os.listdir(tmp + '/nm')}")
+        with h5py.File(f"{tmp}/s-cow.h5") as fs, h5py.File(f"{tmp}/nm/cow.h5") as fp:
+            for name in fs["fields"]:
+                x, y = fs["fields"][name][()], fp["fields"][name][()]
+                check(x.shape == y.shape and np.abs(x - y).max() <= 1e-9 * max(1.0, np.abs(x).max()),
+                      f"--no-msh on 2 ranks: /fields/{name} differs from the serial run's")
 
     # Outside the distributed path's scope: one note, the replicated run, the serial optimum.
     two = os.path.join(tmp, "two-tetrahedra.off")

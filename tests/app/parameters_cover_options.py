@@ -23,6 +23,7 @@ RECORDED_AS = {
     "--no-cone-mask": "no_cone_mask_file", "--no-distortion-mask": "no_distortion_mask_file",
     "--angle-bounds": "angle_lower", "--positive-cones": "angle_lower", "--no-cones": "allow_cones",
     "--no-reoptimize": "reoptimize", "--one-based": "one_based_output", "--no-pictures": "pictures", "--no-flatten": "flatten",
+    "--no-msh": "msh",
     "--variant": "variant_requested",
 }
 

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "../run_command.hpp"
+#include "io/hdf5_file.hpp"
 #include "json_number.hpp"
 
 namespace fs = std::filesystem;
@@ -206,6 +207,23 @@ TEST_CASE("an output prefix in directories that do not exist yet creates them, l
     INFO(r.err);
     REQUIRE(r.status == 0);
     for (const char* ext : {".h5", ".xdmf", ".msh", ".cones.txt"}) CHECK(fs::exists(prefix + ext));
+}
+
+TEST_CASE("without the Gmsh views (--no-msh) the other results files are written, with the same HDF5 fields", "[app]") {
+    const fs::path dir = fresh_dir("madcones_cli_no_msh");
+    const std::string with = (dir / "with").string(), without = (dir / "without").string();
+    const Run a = run(mesh("lion-head.off") + " -q --no-pictures --no-flatten --output " + with);
+    const Run b = run(mesh("lion-head.off") + " -q --no-pictures --no-flatten --no-msh --json --output " + without);
+    INFO(a.err << b.err);
+    REQUIRE(a.status == 0);
+    REQUIRE(b.status == 0);
+    CHECK(fs::exists(with + ".msh"));
+    CHECK_FALSE(fs::exists(without + ".msh"));
+    for (const char* ext : {".h5", ".xdmf", ".cones.txt"}) CHECK(fs::exists(without + ext));
+    CHECK(b.out.find(".msh") == std::string::npos);  // not among the JSON's files either
+    const auto f = madcones::io::Hdf5File::open_read(with + ".h5"), g = madcones::io::Hdf5File::open_read(without + ".h5");
+    for (const std::string& field : f.list("/fields")) CHECK(f.read_vector("/fields/" + field) == g.read_vector("/fields/" + field));
+    CHECK(g.read_int_attribute("/parameters", "msh") == 0);
 }
 
 TEST_CASE("help lists the options, examples and exit codes", "[app]") {
