@@ -116,12 +116,7 @@ int main(int argc, char** argv) {
             const control::DistributedLayout layout{d.offsets, d.rank};
             const control::NaturalOrder order(layout, std::vector<int>(d.input.begin(), d.input.begin() + d.owned));
             // The solve's vectors are per control; a vertex without one (a Dirichlet boundary) gets 0.
-            auto on_vertices = [&](const fem::Vector& per_control) {
-                fem::Vector v = fem::Vector::Zero(d.owned);
-                for (size_t c = 0; c < problem.vertex_of_control.size(); ++c)
-                    v[problem.vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
-                return v;
-            };
+            auto on_vertices = [&](const fem::Vector& per_control) { return problem.on_owned_vertices(per_control, d.owned); };
             const std::vector<std::pair<const char*, fem::Vector>> fields = {
                 {"u", on_vertices(r.u)}, {"phi", on_vertices(r.phi)}, {"mu", on_vertices(r.mu)},
                 {"angle_defect", geo.angle_defect().head(d.owned)}};

@@ -228,11 +228,7 @@ DistributedRun solve_on_ranks(const RunOptions& o) {
         // 3. The fields the results files hold, on every rank's vertices: u, φ (0 on a
         // Dirichlet boundary) and the flattened boundary's curvature (k − (L u) on a Dirichlet
         // boundary, the boundary controls on a free one).
-        auto on_vertices = [&](const fem::Vector& per_control) {
-            fem::Vector v = fem::Vector::Zero(owned);
-            for (size_t c = 0; c < problem.vertex_of_control.size(); ++c) v[problem.vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
-            return v;
-        };
+        auto on_vertices = [&](const fem::Vector& per_control) { return problem.on_owned_vertices(per_control, owned); };
         const fem::Vector u = on_vertices(result.solve.u);
         fem::Vector boundary_curvature = fem::Vector::Zero(owned);
         for (size_t c = 0; c < problem.vertex_of_control.size(); ++c)  // a free boundary's: its controls

@@ -26,6 +26,14 @@ struct DistributedConeProblem {
     control::DistributedControlProblem control;
     std::vector<int> vertex_of_control;  // local vertex (in the DistributedMesh) of each owned control
     std::vector<char> boundary_site;     // per owned control: the boundary's curvature, not a cone site
+
+    // A per-control vector (the solver's u, φ, μ) on this rank's `owned` vertices: 0 at a
+    // vertex without a control (a Dirichlet boundary).
+    fem::Vector on_owned_vertices(const fem::Vector& per_control, int owned) const {
+        fem::Vector v = fem::Vector::Zero(owned);
+        for (size_t c = 0; c < vertex_of_control.size(); ++c) v[vertex_of_control[c]] = per_control[static_cast<Eigen::Index>(c)];
+        return v;
+    }
 };
 
 // Empty if the distributed solver can run `variant` with `settings`, else the one-line reason.
